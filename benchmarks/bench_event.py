@@ -34,7 +34,7 @@ def elastic_config(n: int, nu: float = 0.30):
 
 def engine_bytes(eng: EventDriven) -> int:
     s = eng.state
-    arrays = [s.pos, s.vel, s.spin, s.hpos, s.hvel, eng._fo, eng._io, eng._shead, eng._hhead,
+    arrays = [s.pos, s.vel, s.spin, s.hpos, s.hvel, eng._fo, eng._io, eng._nb, eng._cells, eng._ccount,
               eng._tree]
     return int(sum(a.nbytes for a in arrays))
 
@@ -43,7 +43,9 @@ def bench(cfg, seconds: float, label: str) -> dict:
     s = initial_state(cfg)
     eng = EventDriven(cfg, s)
     eng.warm_up()
-    eng.advance(s.n)  # leave the initial array
+    t_setup = time.process_time()
+    eng.advance(max_events=5 * s.n)  # leave the initial array (and time one rebuild of all lists)
+    t_setup = time.process_time() - t_setup
     c0 = total_collisions(s.counters)
     ev0 = int(s.counters[5])
     # CPU time of this process: the machine may be shared, and wall time then overstates cost
@@ -51,7 +53,7 @@ def bench(cfg, seconds: float, label: str) -> dict:
     w0 = time.perf_counter()
     stale = cross = 0
     while time.process_time() - t0 < seconds:
-        eng.advance(max(s.n // 2, 50))
+        eng.advance(max_events=max(20 * s.n, 100_000))  # each call rebuilds every list: O(N)
         stale += eng.last["stale"]
         cross += eng.last["crossings"]
     dt = time.process_time() - t0
@@ -62,7 +64,7 @@ def bench(cfg, seconds: float, label: str) -> dict:
             "seconds": dt, "wall_s": wall, "coll_per_s": coll / dt, "events_per_coll": events / max(coll, 1),
             "crossings_per_coll": cross / max(coll, 1), "stale_per_coll": stale / max(coll, 1),
             "ns_per_coll": 1e9 * dt / max(coll, 1), "MiB": engine_bytes(eng) / 2**20,
-            "tc": eng.tc_collisions}
+            "tc": eng.tc_collisions, "setup_s": t_setup}
 
 
 def main(argv=None):

@@ -23,6 +23,9 @@ CASES = {
     "default (e=0.9, mu=0.3)": [],
     "mu=inf": ["wall.mu=inf"],
     "mu=0.1": ["wall.mu=0.1"],
+    # Fig. 13's point where the event engine used to stop (the squeeze, see kernels.event_loop)
+    "fig13 (e=0.8, mu=inf, beta0=0.8, U=0.1)": ["wall.e=0.8", "wall.mu=inf", "wall.beta0=0.8",
+                                               "flow.shear=0.1"],
 }
 TOLERANCES = (0.01, 0.005, 0.0025)
 

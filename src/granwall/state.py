@@ -80,6 +80,19 @@ class State:
         """Inverse of :meth:`snapshot` (accepts an ``np.load`` result)."""
         return cls(**{f.name: np.array(data[f.name]) for f in fields(cls)})
 
+    def renumber_by_cell(self, shape) -> None:
+        """Renumber the spheres in the order of the cells of a grid of ``shape`` (nx, ny, nz)
+        over the box, so that neighbours sit close in memory (the engines' cost per collision
+        otherwise grows with N through cache misses). Spheres carry no identity in any
+        observer, so this changes nothing but the speed."""
+        shape = np.asarray(shape, dtype=np.int64)
+        cell = np.floor(self.pos / self.box * shape).astype(np.int64)
+        np.clip(cell, 0, shape - 1, out=cell)
+        order = np.argsort((cell[:, 0] * shape[1] + cell[:, 1]) * shape[2] + cell[:, 2],
+                           kind="stable")
+        for a in (self.pos, self.vel, self.spin):
+            a[:] = a[order]
+
     def kinetic_energy(self) -> float:
         """Translational + rotational energy of the spheres (I = m sigma^2/10)."""
         return float(0.5 * np.sum(self.vel**2) + 0.05 * np.sum(self.spin**2))

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from granwall.kernels.events import crossing_time, hemisphere_time, pair_time
+from granwall.kernels.events import pair_time_branchless, crossing_time, hemisphere_time, pair_time
 
 DT = 2e-4        # brute-force step [sigma/sqrt(T0)]
 HORIZON = 4.0    # brute-force search window
@@ -73,6 +73,21 @@ def test_pair_time_matches_brute_force():
     brute = _brute_first_contact(d, w, a)
     assert np.isfinite(brute).sum() > 100
     _check(pred, brute, d, w, a)
+
+
+def test_branchless_pair_time_equals_pair_time():
+    """The engine's inner loop uses the branch-free form: it must equal pair_time bit for bit,
+    on approaching, receding, grazing, overlapping and deeply overlapping pairs."""
+    rng = np.random.default_rng(7)
+    d, w, _ = _random_cases(rng, 2000, 0.0)
+    # separations spanning deep overlap (|d| = 0.8) to far apart, and a few exact contacts
+    d = d * rng.uniform(0.8, 2.5, size=(len(d), 1)) / np.linalg.norm(d, axis=1, keepdims=True)
+    d[:20] /= np.linalg.norm(d[:20], axis=1, keepdims=True)
+    w[20:30] = 0.0
+    got = np.array([pair_time_branchless(*d[k], *w[k]) for k in range(len(d))])
+    want = np.array([pair_time(*d[k], *w[k]) for k in range(len(d))])
+    assert np.isfinite(want).sum() > 300 and (want == 0.0).sum() > 50
+    assert np.array_equal(got, want)
 
 
 @pytest.mark.parametrize("gravity", [0.0, 0.3, 2.0, 10.0])

@@ -57,12 +57,11 @@ def test_next_event_equals_brute_force_minimum(gravity):
     eng = EventDriven(cfg, s)
     for _ in range(4):
         eng.advance(60)  # an evolved state, moved to the time of its last event
-        ep.build(s.time, s.pos, s.vel, s.hpos, s.hvel, eng._fo, eng._io, eng._shead,
-                 eng._hhead, eng._tree, eng.FP, eng.IP)
+        assert eng.rebuild_calendar()
         m = s.n + s.n_hemispheres
-        calendar = eng._fo[ep.O_EVT, :m].min()
-        root = eng._tree[1]
-        assert eng._fo[ep.O_KEY, root] == eng._fo[ep.O_KEY, :m].min()
+        calendar = eng._fo[:m, ep.O_EVT].min()
+        root = int(eng._tree[1, 1])
+        assert eng._fo[root, ep.O_KEY] == eng._fo[:m, ep.O_KEY].min()
         assert calendar == pytest.approx(_brute_next_collision(s, cfg), abs=1e-12)
 
 
@@ -77,7 +76,7 @@ def _without_overlaps(cfg):
     eng = EventDriven(cfg, s)
     for _ in range(50):
         eng.advance(s.n // 2)
-        eng._fo[ep.O_T, :] = s.time  # everything is at s.time after an advance
+        eng._fo[:, ep.O_T] = s.time  # everything is at s.time after an advance
         if _overlap(eng, s) < 1e-12:
             return s
     raise AssertionError("the initial overlaps did not separate")
@@ -189,3 +188,32 @@ def test_protocol_runs_the_event_engine():
     assert summary["tc_collisions"] >= 0 and "tc_fraction" in summary
     for key in ("r", "S_over_N", "Q_over_N_sqrt3T", "N", "T"):
         assert math.isfinite(summary[key]) and summary[key + "_err"] >= 0
+
+
+@pytest.mark.parametrize("where", ["build", "loop"])
+def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where):
+    """Lists and cells that start too small fill (when the lists are built, or later inside the
+    event loop); the engine grows them and resumes, and the run equals one with ample room bit
+    for bit."""
+    import granwall.engines.event as event_engine
+
+    cfg = _cfg("flow.gravity=0.5")
+    ample_state = initial_state(cfg)
+    ample = EventDriven(cfg, ample_state)
+    assert ample.rebuild_calendar()
+    if where == "build":
+        list_room, cell_room = 2, 1
+    else:  # room for the initial array and not one entry more: later lists outgrow it
+        m = ample_state.n + ample_state.n_hemispheres
+        list_room = int(ample._io[:m, ep.O_NBN].max()) + 2
+        cell_room = int(ample._ccount.max())
+    want = ample.advance(400)
+    monkeypatch.setattr(event_engine, "LIST_ROOM", list_room)
+    monkeypatch.setattr(event_engine, "CELL_ROOM", cell_room)
+    tight_state = initial_state(cfg)
+    tight = EventDriven(cfg, tight_state)
+    got = tight.advance(400)
+    assert tight.grown[where] > 0, tight.grown
+    assert np.array_equal(got, want)
+    for k, v in ample_state.snapshot().items():
+        assert np.array_equal(v, tight_state.snapshot()[k]), k

@@ -3,11 +3,14 @@
 When to trust it
 ----------------
 Results are exact (to round-off) as long as the TC model touches a negligible share of the
-collisions: the summary reports ``tc_collisions`` and ``tc_fraction`` (about 1e-4 of the sphere
-collisions in the default cell, 5e-4 at mu = inf, with t_c = 1e-5). Two other regularisations are
-counted there too: with gravity, a sphere pressed on a hemisphere (a resting contact) bounces at
-least t_c apart; and a sphere-hemisphere pair that overlaps by more than round-off (only a
-hand-made or initial state holds one) separates freely. A run whose event rate grows a
+collisions: the summary reports ``tc_collisions`` and ``tc_fraction`` (5e-5 of the sphere
+collisions in the default cell, 8e-5 at mu = inf and 3.5e-4 at Fig. 13's e = 0.8, mu = inf,
+beta0 = 0.8, U = 0.1, with t_c = 1e-5). Three other regularisations are counted there too:
+within t_c of its previous collision a sphere meets a hemisphere smooth as well as elastic (the
+squeeze between two converging, infinitely massive hemispheres, which otherwise loops at one
+instant); with gravity, a sphere pressed on a hemisphere (a resting contact) bounces at least
+t_c apart; and a sphere-hemisphere pair that overlaps by more than round-off (only a hand-made
+or initial state holds one) separates freely. A run whose event rate grows a
 thousandfold within one ``advance`` stops with :class:`InelasticCollapse`; raise ``run.tc`` or
 use the overlap integrator there. Against the overlap integrator (benchmarks/engines_agree.py)
 the wall statistics agree at tolerance 0.0025 and the integrator's bias (largest in the normal
@@ -16,6 +19,7 @@ stress N) shrinks towards this engine's values as its tolerance goes to 0.
 from __future__ import annotations
 
 import math
+import mmap
 
 import numpy as np
 
@@ -33,6 +37,38 @@ COLLAPSE_FACTOR = 1e-3
 WINDOW_PER_OBJECT = 20
 #: largest overlap [sigma] tolerated by the debug check (round-off is ~1e-15)
 OVERLAP_TOLERANCE = 1e-9
+#: shell thickness delta [sigma] of the neighbour lists (benchmarks/bench_event.py --shells
+#: measured the cost against it); clipped in narrow boxes so that images stay unique
+SHELL = 0.8
+#: renumber the spheres by cell at each advance above this many (memory locality: without it
+#: the cost per collision grew 3.2x from N = 4,000 to 256,000)
+RENUMBER_ABOVE = 2000
+#: room of each neighbour list and of each cell at start (doubled whenever one fills)
+LIST_ROOM = 48
+CELL_ROOM = 16
+
+
+def shell_width(Lx: float, Lz: float) -> float:
+    """The shell thickness: SHELL, or less where the periodic box is narrower than
+    2 (sigma + 2 delta), so that the minimum image of every listed pair is unique."""
+    return min(SHELL, 0.45 * (0.5 * min(Lx, Lz) - 1.0))
+
+
+def _zeros(shape, dtype=np.float64) -> np.ndarray:
+    """np.zeros, on transparent huge pages where the kernel offers them (madvise mode): the
+    engine reads its arrays at random, and 4 KiB pages then cost a TLB miss almost every read
+    once the arrays outgrow the caches."""
+    shape = tuple(int(n) for n in np.atleast_1d(shape))
+    size = int(np.prod(shape)) * np.dtype(dtype).itemsize
+    if size < 2**21 or not hasattr(mmap, "MADV_HUGEPAGE"):
+        return np.zeros(shape, dtype=dtype)
+    # private anonymous memory (zero-filled); shared memory would not get huge pages
+    buf = mmap.mmap(-1, size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
+    try:
+        buf.madvise(mmap.MADV_HUGEPAGE)
+    except OSError:
+        pass
+    return np.frombuffer(buf, dtype=dtype).reshape(shape)
 
 
 class InelasticCollapse(RuntimeError):
@@ -51,20 +87,17 @@ def event_params(cfg: RunConfig, box: np.ndarray) -> tuple[np.ndarray, np.ndarra
     FP[ep.F_EW], FP[ep.F_MUW], FP[ep.F_BW] = cfg.wall.e, cfg.wall.mu, cfg.wall.beta0
     FP[ep.F_EP], FP[ep.F_MUP], FP[ep.F_BP] = cfg.particle_material()
     Lx, Ly, Lz = (float(b) for b in box)
-    nx, ny, nz = (max(1, int(math.floor(L))) for L in (Lx, Ly, Lz))
+    shell = shell_width(Lx, Lz)
+    nx, ny, nz = (max(1, int(math.floor(L / (1.0 + shell)))) for L in (Lx, Ly, Lz))
     FP[ep.F_LX], FP[ep.F_LY], FP[ep.F_LZ] = Lx, Ly, Lz
     FP[ep.F_WX], FP[ep.F_WY], FP[ep.F_WZ] = Lx / nx, Ly / ny, Lz / nz
+    FP[ep.F_SHELL] = shell
     FP[ep.F_TC] = cfg.run.tc
     FP[ep.F_COLLAPSE] = COLLAPSE_FACTOR
     FP[ep.F_OVERLAP_TOL] = OVERLAP_TOLERANCE
     IP = np.zeros(ep.N_IP, dtype=np.int64)
     IP[ep.I_NX], IP[ep.I_NY], IP[ep.I_NZ] = nx, ny, nz
-    # first layer of cells from which a sphere can reach a hemisphere (y > Ly - 1)
-    wy = Ly / ny
-    iytop = 0
-    while (iytop + 1) * wy <= Ly - 1.0:
-        iytop += 1
-    IP[ep.I_IYTOP] = min(iytop, ny - 1)
+    IP[ep.I_CAP] = LIST_ROOM
     IP[ep.I_DEBUG] = 0
     IP[ep.I_MAXEV] = 2**62
     return FP, IP
@@ -78,7 +111,7 @@ class EventDriven:
         rebuild grid and calendar from the state (deterministic: resumes repeat the run)
         repeat until n bottom-wall impacts:
             pop the earliest event; skip it if a partner collided since it was predicted
-            cell crossing -> predict against the newly adjacent cells
+            shell exit -> new shell and neighbour list, predict against the new list
             collision -> move the pair to T, Walton's law (TC model), record wall impacts,
                          predict both against all neighbours
             collapse guard; in debug mode, brute-force overlap check
@@ -109,17 +142,25 @@ class EventDriven:
         if debug_every is None:
             debug_every = int(getattr(cfg.run, "debug_overlap", 0) or 0)
         self.IP[ep.I_DEBUG] = int(debug_every)
-        self._fo = np.zeros((ep.N_FO, self.P))
-        self._io = np.zeros((ep.N_IO, self.P), dtype=np.int64)
+        # one record (a cache line) per object: the fields an event reads sit together
+        self._body = _zeros((max(n, 1), 8))
+        self._pos = self._body[:, 0:3]
+        self._vel = self._body[:, 4:7]
+        self._fo = _zeros((self.P, ep.N_FO))
+        self._io = _zeros((self.P, ep.N_IO), dtype=np.int32)
         nx, ny, nz = (int(v) for v in self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
-        self._shead = np.empty(nx * ny * nz, dtype=np.int64)
-        self._hhead = np.empty(nx * nz, dtype=np.int64)
-        self._tree = np.zeros(2 * self.P, dtype=np.int64)
+        self._ncell = nx * ny * nz
+        self._alloc_cells(CELL_ROOM)
+        # one list per object, and a scratch row (index P) where a new list is gathered
+        self._nb = _zeros((self.P + 1, int(self.IP[ep.I_CAP])), dtype=np.int32)
+        self._tree = _zeros((2 * self.P, 2))  # (key, id) per node
         self._jbuf = np.zeros(3)
         self.stats = np.zeros(ep.N_STATS)
         #: statistics of the last advance: events, collisions, crossings, stale, tc_collisions...
         self.last = {}
         self.tc_collisions = 0
+        #: how often the lists had to grow, when building them and inside the event loop
+        self.grown = {"build": 0, "loop": 0}
 
     def advance(self, n_impacts: int = 2**62, max_events: int | None = None,
                 until: float = math.inf) -> np.ndarray:
@@ -144,9 +185,31 @@ class EventDriven:
         self.IP[ep.I_TARGET] = self._room
         self.IP[ep.I_MAXEV] = 2**62 if max_events is None else int(max_events)
         self.FP[ep.F_UNTIL] = until
-        status = run_events(s.pos, s.vel, s.spin, s.hpos, s.hvel, s.clock, s.counters, self._fo,
-                            self._io, self._shead, self._hhead, self._tree, self.FP, self.IP,
-                            buf, self.stats, self._jbuf)
+        if s.n > RENUMBER_ABOVE:
+            s.renumber_by_cell(self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
+        # the kernels work on one 64-byte record per sphere (x, y, z, -, vx, vy, vz, -): a
+        # neighbour's position and velocity then share one cache line
+        self._pos[:s.n] = s.pos
+        self._vel[:s.n] = s.vel
+        self.IP[ep.I_RESUME] = 0
+        while True:
+            status = run_events(self._pos, self._vel, s.spin, s.hpos, s.hvel, s.clock, s.counters,
+                                self._fo, self._io, self._nb, self._cells, self._ccount,
+                                self._tree, self.FP, self.IP, buf, self.stats, self._jbuf)
+            if status == ep.STATUS_BUILD_FULL:
+                self.grown["build"] += 1
+                self._grow_lists()  # redo the build with larger arrays
+            elif status == ep.STATUS_LIST_FULL:
+                self.grown["loop"] += 1
+                # resume the stopped loop with larger arrays: the trajectory is the one they
+                # would have given from the start
+                self._grow_lists()
+                self.IP[ep.I_RESUME] = 1
+            else:
+                break
+        self.IP[ep.I_RESUME] = 0
+        s.pos[:] = self._pos[:s.n]
+        s.vel[:] = self._vel[:s.n]
         st = self.stats
         last = {
             "events": int(st[ep.S_EVENTS]), "collisions": int(st[ep.S_COLLISIONS]),
@@ -168,6 +231,37 @@ class EventDriven:
         if status == ep.STATUS_NO_EVENTS and k < n_impacts and not math.isfinite(until):
             raise RuntimeError("no event left to process: nothing moves towards the walls")
         return buf[:k]
+
+    def _alloc_cells(self, room: int) -> None:
+        self.IP[ep.I_CELL_CAP] = room
+        # per slot: shell centre x, y, z and the member's id (as a float), side by side
+        self._cells = _zeros((self._ncell, room, 4))
+        self._ccount = np.zeros(self._ncell, dtype=np.int64)
+
+    def _grow_lists(self) -> None:
+        """A neighbour list or a cell was about to overflow: double the room of both, keeping
+        their contents, so that the interrupted loop can resume exactly where it stopped."""
+        cap = int(self.IP[ep.I_CAP])
+        if cap >= 4096:
+            raise RuntimeError(f"neighbour lists need more than {cap} entries: the shells "
+                               "overlap far too many others (is the packing possible?)")
+        nb = _zeros((self.P + 1, 2 * cap), dtype=np.int32)
+        nb[:, :cap] = self._nb
+        self._nb = nb
+        self.IP[ep.I_CAP] = 2 * cap
+        room = int(self.IP[ep.I_CELL_CAP])
+        cells = _zeros((self._ncell, 2 * room, 4))
+        cells[:, :room] = self._cells
+        self._cells = cells
+        self.IP[ep.I_CELL_CAP] = 2 * room
+
+    def rebuild_calendar(self) -> bool:
+        """Rebuild shells, lists and calendar at the state's time (as every advance does)."""
+        s = self.state
+        self._pos[:s.n] = s.pos
+        self._vel[:s.n] = s.vel
+        return ep.build(s.time, self._pos, self._vel, s.hpos, s.hvel, self._fo, self._io, self._nb,
+                        self._cells, self._ccount, self._tree, self.FP, self.IP)
 
     def warm_up(self) -> None:
         """Compile the kernels (on a copy of the state) so that timings exclude compilation."""

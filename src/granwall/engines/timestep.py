@@ -110,17 +110,8 @@ class TimeStepping:
         return buf[:k]
 
     def _sort_spheres(self) -> None:
-        """Renumber the spheres in the order of their grid cells, so that neighbours sit close
-        in memory (the cost per collision otherwise grows with N through cache misses). Spheres
-        carry no identity in any observer, so this changes nothing but the speed."""
-        s = self.state
-        shape = self._gshape
-        cell = np.floor(s.pos / s.box * shape).astype(np.int64)
-        np.clip(cell, 0, shape - 1, out=cell)
-        order = np.argsort((cell[:, 0] * shape[1] + cell[:, 1]) * shape[2] + cell[:, 2],
-                           kind="stable")
-        for a in (s.pos, s.vel, s.spin):
-            a[:] = a[order]
+        """Renumber the spheres by grid cell (see State.renumber_by_cell)."""
+        self.state.renumber_by_cell(self._gshape)
 
     def warm_up(self) -> None:
         """Compile the kernels (on a copy of the state) so that timings exclude compilation."""

@@ -2,8 +2,10 @@
 
 Each particle owns one leaf whose key is the time of its own next event; every internal node holds
 the leaf with the smallest key below it, so the root is the next event of the whole cell. Changing
-one key costs one walk to the root (log2 of the number of leaves), cut short as soon as the winner
-of a node is unchanged and is not the updated leaf. Stale events are not removed: each carries the
+one key costs one walk to the root (log2 of the number of leaves), cut short as soon as a node is
+unchanged. Each node stores its winner's key beside its id (``tree[k] = (key, id)``), so a walk
+reads one cache line per level: reading the keys from the particles' records instead cost a cache
+miss per level and made a collision 3.4x dearer at N = 256,000 than at 4,000. Stale events are not removed: each carries the
 collision counter of its partner and is checked when it reaches the root (lazy invalidation).
 """
 import numpy as np
@@ -18,27 +20,36 @@ def tree_size(n_leaves: int) -> int:
     return p
 
 
-@njit(cache=True)
-def tree_init(key, tree, P):
-    """Fill ``tree`` (2 P,) int64 from ``key`` (P,) float64 (padding leaves must hold inf)."""
+@njit(cache=True, _nrt=False, error_model="numpy")
+def tree_init(keys, col, tree, P):
+    """Fill ``tree`` (2 P, 2) float64 from the keys ``keys[:, col]`` (padding leaves must hold
+    inf). The keys come as a 2-D array and a column, not as a view: a view costs an atomic
+    reference count at every call."""
     for o in range(P):
-        tree[P + o] = o
+        tree[P + o, 0] = keys[o, col]
+        tree[P + o, 1] = o
     for k in range(P - 1, 0, -1):
-        a = tree[2 * k]
-        b = tree[2 * k + 1]
-        tree[k] = a if key[a] <= key[b] else b
+        a = 2 * k if tree[2 * k, 0] <= tree[2 * k + 1, 0] else 2 * k + 1
+        tree[k, 0] = tree[a, 0]
+        tree[k, 1] = tree[a, 1]
 
 
-@njit(cache=True)
-def tree_update(key, tree, P, o):
-    """Restore the tree after ``key[o]`` changed."""
-    k = (P + o) >> 1
+@njit(cache=True, _nrt=False, error_model="numpy")
+def tree_update(tree, P, o, key):
+    """Set the key of leaf o and restore the tree above it."""
+    k = P + o
+    tree[k, 0] = key
+    k >>= 1
     while k >= 1:
-        a = tree[2 * k]
-        b = tree[2 * k + 1]
-        w = a if key[a] <= key[b] else b
-        old = tree[k]
-        tree[k] = w
-        if old != o and w != o:
-            break  # o neither was nor is the winner here: nothing above changes
+        a = 2 * k if tree[2 * k, 0] <= tree[2 * k + 1, 0] else 2 * k + 1
+        if tree[k, 0] == tree[a, 0] and tree[k, 1] == tree[a, 1]:
+            break  # this node is unchanged, hence every node above it
+        tree[k, 0] = tree[a, 0]
+        tree[k, 1] = tree[a, 1]
         k >>= 1
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def tree_root(tree):
+    """The leaf with the smallest key, and that key."""
+    return int(tree[1, 1]), tree[1, 0]

@@ -2,11 +2,10 @@
 
 The loop (state layout and predictions in :mod:`.event_predict`)::
 
-    build the grid, predict every object, build the calendar
+    give every object a shell and a neighbour list, predict every object, build the calendar
     repeat until `target` bottom-wall impacts:
         pop the earliest event (time T)
-        cell crossing: move the object to its new cell; predict against the newly adjacent cells
-            only (a stale stored collision forces a full prediction)
+        shell exit: a new shell at the object's position, a new list from the grid, predict it
         collision whose partner collided since the prediction: stale, predict the object again
         otherwise: move both to T, apply the collision law (kernels.collision; restitution 1 under
             the TC model when a sphere collided less than t_c ago), record bottom-wall impacts,
@@ -23,12 +22,13 @@ from numba import njit
 from .collision import collide_disks, collide_sphere_fixed, collide_sphere_sphere
 from .event_predict import (
     EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_BP, F_BW, F_COLLAPSE, F_EP, F_EW, F_G, F_LX,
-    F_LY, F_LZ, F_MUP, F_MUW, F_OVERLAP_TOL, F_TC, F_U, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_TARGET,
-    I_WINDOW,
+    F_LY, F_LZ, F_MUP, F_MUW, F_OVERLAP_TOL, F_TC, F_U, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
+    I_TARGET, I_WINDOW,
     O_CNT, O_EVK, O_EVP, O_EVT, O_KEY, O_TLAST, O_XT, S_COLLISIONS, S_CROSSINGS, S_EVENTS,
     S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_COLLAPSE,
-    STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK, STATUS_OVERLAP, _cross_hemi, _cross_sphere,
-    _move_hemi, _move_sphere, _stale, build, max_overlap, predict_hemi, predict_sphere, sync)
+    STATUS_BUILD_FULL, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK, STATUS_OVERLAP, _move_hemi,
+    _move_sphere, _stale, build, exit_shell, max_overlap, predict, sync)
+from .calendar import tree_root
 from .grid import minimum_image
 from .timestep import (I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_Y, I_Z,
                        K_BOTTOM, K_HEMI, K_HH, K_SLIDING, K_SS, K_STEPS, K_TOP)
@@ -36,21 +36,21 @@ from .timestep import (I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_
 INF = np.inf
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _restitution(e, T, i, j, fo, FP, stats):
     """TC model (Luding & McNamara 1998, doi:10.1007/s100350050011): elastic if a sphere's last
     collision was less than t_c ago; counts the collisions it changed."""
     tc = FP[F_TC]
-    recent = T - fo[O_TLAST, i] < tc
+    recent = T - fo[i, O_TLAST] < tc
     if j >= 0:
-        recent = recent or T - fo[O_TLAST, j] < tc
+        recent = recent or T - fo[j, O_TLAST] < tc
     if recent and e < 1.0:
         stats[S_TC] += 1.0
         return 1.0
     return e
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     hg = 0.5 * FP[F_G]
     _move_sphere(pos, vel, fo, i, T, hg)
@@ -66,14 +66,14 @@ def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     e = _restitution(FP[F_EP], T, i, j, fo, FP, stats)
     collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, e, FP[F_MUP], FP[F_BP], jbuf)
     counters[K_SS] += 1
-    io[O_CNT, i] += 1
-    io[O_CNT, j] += 1
-    fo[O_TLAST, i] = T
-    fo[O_TLAST, j] = T
+    io[i, O_CNT] += 1
+    io[j, O_CNT] += 1
+    fo[i, O_TLAST] = T
+    fo[j, O_TLAST] = T
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
     _move_sphere(pos, vel, fo, i, T, 0.5 * FP[F_G])
     if vel[i, 1] >= 0.0:
@@ -98,12 +98,12 @@ def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
     counters[K_BOTTOM] += 1
     if slid:
         counters[K_SLIDING] += 1
-    io[O_CNT, i] += 1
-    fo[O_TLAST, i] = T
+    io[i, O_CNT] += 1
+    fo[i, O_TLAST] = T
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     _move_sphere(pos, vel, fo, i, T, 0.5 * FP[F_G])
     if vel[i, 1] <= 0.0:
@@ -112,12 +112,12 @@ def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     collide_sphere_fixed(vel, spin, i, 0.0, -1.0, 0.0, FP[F_U], 0.0, 0.0, e, FP[F_MUW],
                          FP[F_BW], jbuf)
     counters[K_TOP] += 1
-    io[O_CNT, i] += 1
-    fo[O_TLAST, i] = T
+    io[i, O_CNT] += 1
+    fo[i, O_TLAST] = T
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, stats, jbuf):
     """The hemisphere has infinite mass: its velocity and counter do not change."""
     _move_sphere(pos, vel, fo, i, T, 0.5 * FP[F_G])
@@ -144,15 +144,26 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
         stats[S_TC] += 1.0
     elif vn >= 0.0:
         return False
+    # The squeeze: a sphere touching two converging hemispheres (infinitely massive) at once
+    # meets them alternately at the same instant, and with friction the pair of collisions can
+    # map its velocity back onto itself, so time stops (seen at mu = inf, beta0 = 0.8: a
+    # 2-cycle of 6e4 collisions at one T). Within t_c of the sphere's previous collision, a
+    # hemisphere is therefore met smooth as well as elastic; reflections off two converging
+    # smooth bodies end, since each one adds to the speed along their opening.
+    mu = FP[F_MUP]
+    if T - fo[i, O_TLAST] < FP[F_TC]:
+        if FP[F_EP] == 1.0 and mu > 0.0:
+            stats[S_TC] += 1.0  # _restitution counts the inelastic case
+        mu = 0.0
     e = _restitution(FP[F_EP], T, i, -1, fo, FP, stats)
-    collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, FP[F_MUP], FP[F_BP], jbuf)
+    collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[F_BP], jbuf)
     counters[K_HEMI] += 1
-    io[O_CNT, i] += 1
-    fo[O_TLAST, i] = T
+    io[i, O_CNT] += 1
+    fo[i, O_TLAST] = T
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _hemi_hemi(h, g, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
     _move_hemi(hpos, hvel, fo, h, N, T)
     _move_hemi(hpos, hvel, fo, g, N, T)
@@ -165,13 +176,13 @@ def _hemi_hemi(h, g, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
         return False
     collide_disks(hvel, a, b, nx, nz, jbuf)
     counters[K_HH] += 1
-    io[O_CNT, h] += 1
-    io[O_CNT, g] += 1
+    io[h, O_CNT] += 1
+    io[g, O_CNT] += 1
     return True
 
 
-@njit(cache=True)
-def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead, tree, FP, IP,
+@njit(cache=True, _nrt=False, error_model="numpy")
+def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, ccount, tree, FP, IP,
                impacts, stats, jbuf):
     """Advance the cell event by event until ``IP[I_TARGET]`` bottom-wall impacts, or until the
     simulation time ``FP[F_UNTIL]`` (events at or after it are left for the next call, and every
@@ -182,7 +193,8 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead
     pos, vel, spin : (N, 3) float64; hpos, hvel : (Nh, 2) float64 -- the State arrays, at time
         ``clock[0]`` on entry and on return (modified in place).
     clock, counters : the State arrays of the same names.
-    fo, io, shead, hhead, tree : work arrays of the calendar and grid (see event_predict).
+    fo, io, nb, cells, ccount, tree : work arrays of the calendar, neighbour lists and grid (see
+        event_predict).
     FP, IP : float and int parameters (``F_*``, ``I_*``).
     impacts : (>= target, 20) float64; receives the bottom-wall impact records.
     stats : (N_STATS,) float64; receives events, collisions, crossings, stale events, TC
@@ -193,7 +205,8 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead
     -------
     int
         The status (STATUS_*); the state is consistent (all objects at the time of the last
-        event) whatever it is.
+        event) whatever it is, except after STATUS_LIST_FULL: then the objects stay at their
+        own times, and the caller grows the lists and calls again with IP[I_RESUME] = 1.
     """
     N = IP[I_N]
     target = IP[I_TARGET]
@@ -201,19 +214,22 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead
     window = IP[I_WINDOW]
     maxev = IP[I_MAXEV]
     until = FP[F_UNTIL]
-    stats[:] = 0.0
-    stats[S_MAX_OVERLAP] = -INF
     T = clock[0]
-    build(T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
     status = STATUS_OK
+    if IP[I_RESUME] == 0:
+        stats[:] = 0.0
+        stats[S_MAX_OVERLAP] = -INF
+        if not build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
+            stats[S_STATUS] = STATUS_BUILD_FULL
+            return STATUS_BUILD_FULL  # nothing has moved: grow the arrays and call again
+    # else: carry on after a STATUS_LIST_FULL stop, with the calendar and lazy state as left
     events = 0
     t_window = T
     base = -1.0
     if target <= 0:
         return status
     while True:
-        o = tree[1]
-        t_next = fo[O_KEY, o]
+        o, t_next = tree_root(tree)
         if t_next >= until:
             T = until  # stop at a given simulation time: everything moves there
             break
@@ -222,49 +238,51 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead
             break
         T = t_next
         events += 1
-        if fo[O_XT, o] <= fo[O_EVT, o]:
+        if fo[o, O_XT] <= fo[o, O_EVT]:
+            if not exit_shell(o, T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
+                # a list is full: stop before this event, unsynchronised, for the engine to
+                # grow the arrays and resume (IP[I_RESUME]) as if they had been large enough
+                events -= 1
+                status = STATUS_LIST_FULL
+                break
             stats[S_CROSSINGS] += 1.0
-            if o < N:
-                _cross_sphere(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-            else:
-                _cross_hemi(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
         elif _stale(o, fo, io):
             stats[S_STALE] += 1.0
             if o < N:
                 _move_sphere(pos, vel, fo, o, T, 0.5 * FP[F_G])
-                predict_sphere(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             else:
                 _move_hemi(hpos, hvel, fo, o, N, T)
-                predict_hemi(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
         else:
-            kind = io[O_EVK, o]
-            p = io[O_EVP, o]
+            kind = io[o, O_EVK]
+            p = io[o, O_EVP]
             if kind == EV_SPHERE:
                 if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                predict_sphere(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-                predict_sphere(p, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+                predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_BOTTOM:
                 if _bottom(o, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                predict_sphere(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_TOP:
                 if _top(o, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                predict_sphere(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_HEMI:
                 i, h = (o, p) if o < N else (p, o)
                 if _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters,
                                 stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                predict_sphere(i, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-                if o == h or io[O_EVP, h] == i:
-                    predict_hemi(h, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(i, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+                if o == h or io[h, O_EVP] == i:
+                    predict(h, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_HH:
                 if _hemi_hemi(o, p, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                predict_hemi(o, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-                predict_hemi(p, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+                predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+                predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
         if stats[S_RECORDED] >= target:
             break
         if debug > 0 and events % debug == 0:
@@ -287,12 +305,14 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, shead, hhead
         if events >= maxev:
             status = STATUS_MAX_EVENTS
             break
+    counters[K_STEPS] += events
+    stats[S_EVENTS] += events
+    stats[S_STATUS] = status
+    if status == STATUS_LIST_FULL:
+        return status  # objects stay at their own times: the engine resumes this very loop
     if debug > 0:
         stats[S_MAX_OVERLAP] = max(stats[S_MAX_OVERLAP],
                                    max_overlap(T, pos, vel, hpos, hvel, fo, FP, IP))
     sync(T, pos, vel, hpos, hvel, fo, FP, IP)
     clock[0] = T
-    counters[K_STEPS] += events
-    stats[S_EVENTS] = events
-    stats[S_STATUS] = status
     return status

@@ -1,16 +1,25 @@
-"""Grid, lazy motion and event prediction of the exact event-driven engine (see event_loop).
+"""Neighbour lists, lazy motion and event prediction of the exact event-driven engine.
 
-Objects are the N spheres (ids 0..N-1) and the Nh hemispheres (ids N..N+Nh-1), each with its own
-clock: its position and velocity are stored at its own time ``fo[O_T]`` and moved to the current
-time only when it takes part in an event (lazy update). Each object keeps its earliest predicted
-collision (time, kind, partner, partner's collision counter) and its next search-grid cell
-crossing; the earlier of the two is its key in the tournament tree of :mod:`.calendar`.
+Objects are the N spheres (ids 0..N-1) and the Nh hemispheres (ids N..N+Nh-1). Every object is
+a body of unit contact distance: sphere-sphere and sphere-hemisphere contacts are at centre
+distance sigma, and the hemispheres (centres on the plane y = Ly) meet each other at sigma in x-z.
 
-The search grid has cells at least one diameter wide (>= 3 along the periodic x and z), so a
-contact can only occur between objects in adjacent cells; the hemispheres use the x-z columns of
-the same grid, and only spheres in the layers that reach y > Ly - 1 look at them. Neighbour images
-come from the cell offsets, not from the minimum image, so that every pair is predicted with the
-image it will actually meet.
+Lazy motion: an object's position and velocity are stored at its own time ``fo[o, O_T]`` and moved to
+the current time only when it takes part in an event.
+
+Neighbour lists with shells (Smallenburg, Eur. Phys. J. E 45, 22 (2022)): each object owns a
+shell, a ball of radius delta/2 about a reference point r0 (its position when the shell was
+made). Two objects are neighbours when their shells overlap, |r0_i - r0_j| < sigma + delta; while
+both are inside their shells only neighbours can touch. Leaving the shell is an event (the
+"exit", replacing the cell crossings of a plain cell list): the object takes a new shell at its
+current position and its list is rebuilt from a search grid of cells at least sigma + delta
+wide, binned by r0, so that the grid changes only at exits. A collision then predicts against a
+handful of listed neighbours (about 6 at nu = 0.3 for delta = 0.4) instead of 27 cells.
+
+Each object keeps its earliest predicted collision (time, kind, partner, partner's collision
+counter) and its exit time; the earlier of the two is its key in the tournament tree of
+:mod:`.calendar`. Separations use the minimum image: the box is at least 2 (sigma + 2 delta) wide
+along x and z (the engine clips delta to ensure it), so the image is unique.
 """
 import math
 
@@ -18,479 +27,362 @@ import numpy as np
 from numba import njit
 
 from .calendar import tree_init, tree_update
-from .events import crossing_time, hemisphere_time, pair_time
-from .grid import minimum_image
+from .events import hemisphere_time, pair_time_branchless
+from .grid import minimum_image as _mi
 
 INF = np.inf
 
 # float parameters
 (F_U, F_G, F_EW, F_MUW, F_BW, F_EP, F_MUP, F_BP, F_LX, F_LY, F_LZ, F_WX, F_WY, F_WZ, F_TC,
- F_COLLAPSE, F_OVERLAP_TOL, F_UNTIL) = range(18)
-N_FP = 18
+ F_COLLAPSE, F_OVERLAP_TOL, F_UNTIL, F_SHELL) = range(19)
+N_FP = 19
 # integer parameters
-(I_N, I_NH, I_NX, I_NY, I_NZ, I_IYTOP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW) = range(11)
-N_IP = 11
-# rows of the per-object float array fo (P,) each
-O_T, O_EVT, O_XT, O_KEY, O_TLAST = range(5)
-N_FO = 5
-# rows of the per-object int array io
-O_EVK, O_EVP, O_EVC, O_XD, O_CNT, O_CX, O_CY, O_CZ, O_NXT, O_PRV = range(10)
-N_IO = 10
+(I_N, I_NH, I_NX, I_NY, I_NZ, I_CAP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW,
+ I_CELL_CAP, I_RESUME) = range(13)
+N_IP = 13
+# fields of the per-object float record fo[o] (64 bytes): own time, collision time, exit time,
+# key, time of the last collision (TC model), shell centre
+O_T, O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(8)
+N_FO = 8
+# fields of the per-object int32 record io[o] (padded to 64 bytes): event kind, partner,
+# partner's counter, collision counter, cell (its three indices, and the slot in it), number of
+# neighbours
+O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN = range(9)
+N_IO = 16
 # kinds of collision
 EV_NONE, EV_SPHERE, EV_BOTTOM, EV_TOP, EV_HEMI, EV_HH = range(6)
-# statistics returned in `stats`
+# statistics returned in `stats` (S_CROSSINGS counts shell exits)
 (S_EVENTS, S_COLLISIONS, S_CROSSINGS, S_STALE, S_TC, S_STATUS, S_MAX_OVERLAP, S_RATE_RATIO,
  S_RECORDED) = range(9)
 N_STATS = 9
-STATUS_OK, STATUS_COLLAPSE, STATUS_OVERLAP, STATUS_MAX_EVENTS, STATUS_NO_EVENTS = range(5)
-
-
-# ---- cells --------------------------------------------------------------------------------
-@njit(cache=True)
-def _sphere_cell_index(io, i, IP):
-    return (io[O_CX, i] * IP[I_NY] + io[O_CY, i]) * IP[I_NZ] + io[O_CZ, i]
-
-
-@njit(cache=True)
-def _link(io, head, c, o):
-    io[O_PRV, o] = -1
-    io[O_NXT, o] = head[c]
-    if head[c] >= 0:
-        io[O_PRV, head[c]] = o
-    head[c] = o
-
-
-@njit(cache=True)
-def _unlink(io, head, c, o):
-    p = io[O_PRV, o]
-    q = io[O_NXT, o]
-    if p >= 0:
-        io[O_NXT, p] = q
-    else:
-        head[c] = q
-    if q >= 0:
-        io[O_PRV, q] = p
+(STATUS_OK, STATUS_COLLAPSE, STATUS_OVERLAP, STATUS_MAX_EVENTS, STATUS_NO_EVENTS,
+ STATUS_LIST_FULL, STATUS_BUILD_FULL) = range(7)
+# shells are made this much larger than the exits allow, against round-off in the exit times
+_SHELL_SLACK = 1e-9
 
 
 # ---- lazy motion --------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _move_sphere(pos, vel, fo, i, T, hg):
-    d = T - fo[O_T, i]
+    d = T - fo[i, O_T]
     if d != 0.0:
         pos[i, 0] += (vel[i, 0] + hg * d) * d
         pos[i, 1] += vel[i, 1] * d
         pos[i, 2] += vel[i, 2] * d
         vel[i, 0] += 2.0 * hg * d
-        fo[O_T, i] = T
+        fo[i, O_T] = T
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _move_hemi(hpos, hvel, fo, h, N, T):
-    d = T - fo[O_T, h]
+    d = T - fo[h, O_T]
     if d != 0.0:
         k = h - N
         hpos[k, 0] += hvel[k, 0] * d
         hpos[k, 1] += hvel[k, 1] * d
-        fo[O_T, h] = T
+        fo[h, O_T] = T
 
 
-# ---- neighbour scans ----------------------------------------------------------------------
-@njit(cache=True)
-def _scan_spheres(i, T, xi, yi, zi, vxi, vyi, vzi, ix, iy, iz, oxa, oxb, oya, oyb, oza, ozb,
-                  pos, vel, fo, io, shead, FP, IP, bt, bk, bp):
-    """Earliest contact of a sphere (state given at T) with the spheres of a box of cells."""
-    nx, ny, nz = IP[I_NX], IP[I_NY], IP[I_NZ]
-    Lx, Lz = FP[F_LX], FP[F_LZ]
-    hg = 0.5 * FP[F_G]
-    for ox in range(oxa, oxb + 1):
-        jx = ix + ox
-        sx = 0.0
-        if jx < 0:
-            jx += nx
-            sx = -Lx
-        elif jx >= nx:
-            jx -= nx
-            sx = Lx
-        for oy in range(oya, oyb + 1):
-            jy = iy + oy
-            if jy < 0 or jy >= ny:
-                continue
-            for oz in range(oza, ozb + 1):
-                jz = iz + oz
-                sz = 0.0
-                if jz < 0:
-                    jz += nz
-                    sz = -Lz
-                elif jz >= nz:
-                    jz -= nz
-                    sz = Lz
-                j = shead[(jx * ny + jy) * nz + jz]
-                while j >= 0:
-                    if j != i:
-                        d = T - fo[O_T, j]
-                        xj = pos[j, 0] + (vel[j, 0] + hg * d) * d + sx
-                        yj = pos[j, 1] + vel[j, 1] * d
-                        zj = pos[j, 2] + vel[j, 2] * d + sz
-                        vxj = vel[j, 0] + 2.0 * hg * d
-                        t = pair_time(xi - xj, yi - yj, zi - zj, vxi - vxj, vyi - vel[j, 1],
-                                      vzi - vel[j, 2])
-                        if T + t < bt:
-                            bt = T + t
-                            bk = EV_SPHERE
-                            bp = j
-                    j = io[O_NXT, j]
-    return bt, bk, bp
-
-
-@njit(cache=True)
-def _scan_hemis_for_sphere(T, xi, yi, zi, vxi, vyi, vzi, ix, iz, oxa, oxb, oza, ozb,
-                           hpos, hvel, fo, io, hhead, FP, IP, bt, bk, bp):
-    """Earliest contact of a sphere (state at T) with the hemispheres of a box of x-z cells."""
-    N, nx, nz = IP[I_N], IP[I_NX], IP[I_NZ]
-    Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
-    a = 0.5 * FP[F_G]
-    for ox in range(oxa, oxb + 1):
-        jx = ix + ox
-        sx = 0.0
-        if jx < 0:
-            jx += nx
-            sx = -Lx
-        elif jx >= nx:
-            jx -= nx
-            sx = Lx
-        for oz in range(oza, ozb + 1):
-            jz = iz + oz
-            sz = 0.0
-            if jz < 0:
-                jz += nz
-                sz = -Lz
-            elif jz >= nz:
-                jz -= nz
-                sz = Lz
-            h = hhead[jx * nz + jz]
-            while h >= 0:
-                k = h - N
-                d = T - fo[O_T, h]
-                hx = hpos[k, 0] + hvel[k, 0] * d + sx
-                hz = hpos[k, 1] + hvel[k, 1] * d + sz
-                t = hemisphere_time(xi - hx, yi - Ly, zi - hz, vxi - hvel[k, 0], vyi,
-                                    vzi - hvel[k, 1], a)
-                if T + t < bt:
-                    bt = T + t
-                    bk = EV_HEMI
-                    bp = h
-                h = io[O_NXT, h]
-    return bt, bk, bp
-
-
-@njit(cache=True)
-def _scan_for_hemi(h, T, hx, hz, hvx, hvz, ix, iz, oxa, oxb, oza, ozb, pos, vel, hpos, hvel,
-                   fo, io, shead, hhead, FP, IP, bt, bk, bp):
-    """Earliest contact of hemisphere h (state at T) with the hemispheres and the top-layer
-    spheres of a box of x-z cells."""
-    N, nx, ny, nz, iytop = IP[I_N], IP[I_NX], IP[I_NY], IP[I_NZ], IP[I_IYTOP]
-    Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
-    hg = 0.5 * FP[F_G]
-    for ox in range(oxa, oxb + 1):
-        jx = ix + ox
-        sx = 0.0
-        if jx < 0:
-            jx += nx
-            sx = -Lx
-        elif jx >= nx:
-            jx -= nx
-            sx = Lx
-        for oz in range(oza, ozb + 1):
-            jz = iz + oz
-            sz = 0.0
-            if jz < 0:
-                jz += nz
-                sz = -Lz
-            elif jz >= nz:
-                jz -= nz
-                sz = Lz
-            g = hhead[jx * nz + jz]
-            while g >= 0:
-                if g != h:
-                    k = g - N
-                    d = T - fo[O_T, g]
-                    gx = hpos[k, 0] + hvel[k, 0] * d + sx
-                    gz = hpos[k, 1] + hvel[k, 1] * d + sz
-                    t = pair_time(hx - gx, 0.0, hz - gz, hvx - hvel[k, 0], 0.0,
-                                  hvz - hvel[k, 1])
-                    if T + t < bt:
-                        bt = T + t
-                        bk = EV_HH
-                        bp = g
-                g = io[O_NXT, g]
-            for jy in range(iytop, ny):
-                j = shead[(jx * ny + jy) * nz + jz]
-                while j >= 0:
-                    d = T - fo[O_T, j]
-                    xj = pos[j, 0] + (vel[j, 0] + hg * d) * d + sx
-                    yj = pos[j, 1] + vel[j, 1] * d
-                    zj = pos[j, 2] + vel[j, 2] * d + sz
-                    vxj = vel[j, 0] + 2.0 * hg * d
-                    t = hemisphere_time(xj - hx, yj - Ly, zj - hz, vxj - hvx, vel[j, 1],
-                                        vel[j, 2] - hvz, hg)
-                    if T + t < bt:
-                        bt = T + t
-                        bk = EV_HEMI
-                        bp = j
-                    j = io[O_NXT, j]
-    return bt, bk, bp
-
-
-# ---- crossings ----------------------------------------------------------------------------
-@njit(cache=True)
-def _crossing(x, y, z, vx, vy, vz, ix, iy, iz, sphere, FP, IP):
-    """Next face crossing (time from now, face 0..5 = -x, +x, -y, +y, -z, +z) of the own cell."""
-    nx, ny, nz = IP[I_NX], IP[I_NY], IP[I_NZ]
-    wx, wy, wz = FP[F_WX], FP[F_WY], FP[F_WZ]
-    g = FP[F_G] if sphere else 0.0
-    lo = ix * wx
-    hi = FP[F_LX] if ix == nx - 1 else (ix + 1) * wx
-    best = crossing_time(x - hi, vx, g)
-    face = 1
-    t = crossing_time(lo - x, -vx, -g)
-    if t < best:
-        best, face = t, 0
-    lo = iz * wz
-    hi = FP[F_LZ] if iz == nz - 1 else (iz + 1) * wz
-    t = crossing_time(z - hi, vz, 0.0)
-    if t < best:
-        best, face = t, 5
-    t = crossing_time(lo - z, -vz, 0.0)
-    if t < best:
-        best, face = t, 4
-    if sphere:
-        if iy < ny - 1:
-            t = crossing_time(y - (iy + 1) * wy, vy, 0.0)
-            if t < best:
-                best, face = t, 3
-        if iy > 0:
-            t = crossing_time(iy * wy - y, -vy, 0.0)
-            if t < best:
-                best, face = t, 2
-    return best, face
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _state_at(o, T, pos, vel, hpos, hvel, fo, N, Ly, hg):
+    """Position and velocity of object o at time T (hemispheres: y = Ly, v_y = 0)."""
+    d = T - fo[o, O_T]
+    if o < N:
+        return (pos[o, 0] + (vel[o, 0] + hg * d) * d, pos[o, 1] + vel[o, 1] * d,
+                pos[o, 2] + vel[o, 2] * d, vel[o, 0] + 2.0 * hg * d, vel[o, 1], vel[o, 2])
+    k = o - N
+    return (hpos[k, 0] + hvel[k, 0] * d, Ly, hpos[k, 1] + hvel[k, 1] * d, hvel[k, 0], 0.0,
+            hvel[k, 1])
 
 
 # ---- predictions --------------------------------------------------------------------------
-@njit(cache=True)
-def _store(o, T, bt, bk, bp, xt, xd, fo, io, tree, IP):
-    fo[O_EVT, o] = bt
-    io[O_EVK, o] = bk
-    io[O_EVP, o] = bp
-    io[O_EVC, o] = io[O_CNT, bp] if bp >= 0 else 0
-    fo[O_XT, o] = T + xt
-    io[O_XD, o] = xd
-    fo[O_KEY, o] = min(bt, T + xt)
-    tree_update(fo[O_KEY], tree, IP[I_PTREE], o)
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _exit_time(sx, sy, sz, vx, vy, vz, R, hg):
+    """Time from now until a displacement s from the shell centre reaches R (|s| <= R now).
+
+    Straight motion: the exact root of |s + v t| = R. With gravity along x, the first time
+    |s| + |v| t + |hg| t^2 reaches R, which comes no later than the true exit (exits may come
+    early, never late).
+    """
+    s2 = sx * sx + sy * sy + sz * sz
+    if s2 >= R * R:
+        return 0.0
+    v2 = vx * vx + vy * vy + vz * vz
+    if hg == 0.0:
+        if v2 == 0.0:
+            return INF
+        b = sx * vx + sy * vy + sz * vz
+        c = s2 - R * R  # < 0
+        return -c / (b + math.sqrt(b * b - v2 * c)) if b > 0.0 else \
+            (-b + math.sqrt(b * b - v2 * c)) / v2
+    q = R - math.sqrt(s2)
+    v = math.sqrt(v2)
+    return 2.0 * q / (v + math.sqrt(v2 + 4.0 * abs(hg) * q))
 
 
-@njit(cache=True)
-def predict_sphere(i, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP):
-    """All events of sphere i (already moved to T): walls, spheres, hemispheres, crossing."""
-    x, y, z = pos[i, 0], pos[i, 1], pos[i, 2]
-    vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
-    ix, iy, iz = io[O_CX, i], io[O_CY, i], io[O_CZ, i]
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _store(o, bt, bk, bp, xt, fo, io, tree, IP):
+    fo[o, O_EVT] = bt
+    io[o, O_EVK] = bk
+    io[o, O_EVP] = bp
+    io[o, O_EVC] = io[bp, O_CNT] if bp >= 0 else 0
+    fo[o, O_XT] = xt
+    key = min(bt, xt)
+    fo[o, O_KEY] = key
+    tree_update(tree, IP[I_PTREE], o, key)
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
+    """Earliest collision of object o (already moved to T) with the walls and its listed
+    neighbours, and its shell exit; stored in the calendar.
+
+    The neighbours' lazy positions are written out here rather than through a helper returning
+    a tuple: that helper cost three times the whole loop (measured, numba 0.6x).
+    """
+    N = IP[I_N]
+    Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
+    hg = 0.5 * FP[F_G]
+    g2 = 2.0 * hg
     bt, bk, bp = INF, EV_NONE, -1
-    if vy < 0.0:
-        bt = T + max((0.5 - y) / vy, 0.0)
-        bk = EV_BOTTOM
-    elif vy > 0.0:
-        bt = T + max((FP[F_LY] - 0.5 - y) / vy, 0.0)
-        bk = EV_TOP
-    bt, bk, bp = _scan_spheres(i, T, x, y, z, vx, vy, vz, ix, iy, iz, -1, 1, -1, 1, -1, 1,
-                               pos, vel, fo, io, shead, FP, IP, bt, bk, bp)
-    if IP[I_NH] > 0 and iy >= IP[I_IYTOP]:
-        bt, bk, bp = _scan_hemis_for_sphere(T, x, y, z, vx, vy, vz, ix, iz, -1, 1, -1, 1, hpos,
-                                            hvel, fo, io, hhead, FP, IP, bt, bk, bp)
-    xt, xd = _crossing(x, y, z, vx, vy, vz, ix, iy, iz, True, FP, IP)
-    _store(i, T, bt, bk, bp, xt, xd, fo, io, tree, IP)
+    sphere = o < N
+    if sphere:
+        x, y, z = pos[o, 0], pos[o, 1], pos[o, 2]
+        vx, vy, vz = vel[o, 0], vel[o, 1], vel[o, 2]
+        if vy < 0.0:
+            bt = T + max((0.5 - y) / vy, 0.0)
+            bk = EV_BOTTOM
+        elif vy > 0.0:
+            bt = T + max((Ly - 0.5 - y) / vy, 0.0)
+            bk = EV_TOP
+    else:
+        x, y, z = hpos[o - N, 0], Ly, hpos[o - N, 1]
+        vx, vy, vz = hvel[o - N, 0], 0.0, hvel[o - N, 1]
+    for m in range(io[o, O_NBN]):
+        j = nb[o, m]
+        d = T - fo[j, O_T]
+        if j < N:
+            dx = _mi(x - (pos[j, 0] + (vel[j, 0] + hg * d) * d), Lx)
+            dy = y - (pos[j, 1] + vel[j, 1] * d)
+            dz = _mi(z - (pos[j, 2] + vel[j, 2] * d), Lz)
+            wx = vx - (vel[j, 0] + g2 * d)
+            wy = vy - vel[j, 1]
+            wz = vz - vel[j, 2]
+            if sphere:
+                t = pair_time_branchless(dx, dy, dz, wx, wy, wz)
+                k = EV_SPHERE
+            else:  # the sphere's side: separation sphere - hemisphere
+                t = hemisphere_time(-dx, -dy, -dz, -wx, -wy, -wz, hg)
+                k = EV_HEMI
+        else:
+            q = j - N
+            dx = _mi(x - (hpos[q, 0] + hvel[q, 0] * d), Lx)
+            dz = _mi(z - (hpos[q, 1] + hvel[q, 1] * d), Lz)
+            wx = vx - hvel[q, 0]
+            wz = vz - hvel[q, 1]
+            if sphere:
+                t = hemisphere_time(dx, y - Ly, dz, wx, vy, wz, hg)
+                k = EV_HEMI
+            else:
+                t = pair_time_branchless(dx, 0.0, dz, wx, 0.0, wz)
+                k = EV_HH
+        if T + t < bt:
+            bt, bk, bp = T + t, k, j
+    R = 0.5 * FP[F_SHELL]
+    xt = _exit_time(x - fo[o, O_R0X], y - fo[o, O_R0Y], z - fo[o, O_R0Z], vx, vy, vz, R,
+                    hg if sphere else 0.0)
+    _store(o, bt, bk, bp, T + xt, fo, io, tree, IP)
 
 
-@njit(cache=True)
-def predict_hemi(h, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP):
-    """All events of hemisphere h (already moved to T)."""
-    k = h - IP[I_N]
-    hx, hz, hvx, hvz = hpos[k, 0], hpos[k, 1], hvel[k, 0], hvel[k, 1]
-    ix, iz = io[O_CX, h], io[O_CZ, h]
-    bt, bk, bp = _scan_for_hemi(h, T, hx, hz, hvx, hvz, ix, iz, -1, 1, -1, 1, pos, vel, hpos,
-                                hvel, fo, io, shead, hhead, FP, IP, INF, EV_NONE, -1)
-    xt, xd = _crossing(hx, 0.0, hz, hvx, 0.0, hvz, ix, 0, iz, False, FP, IP)
-    _store(h, T, bt, bk, bp, xt, xd, fo, io, tree, IP)
-
-
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _stale(o, fo, io):
-    k = io[O_EVK, o]
+    k = io[o, O_EVK]
     if k == EV_SPHERE or k == EV_HEMI or k == EV_HH:
-        return io[O_CNT, io[O_EVP, o]] != io[O_EVC, o]
+        return io[io[o, O_EVP], O_CNT] != io[o, O_EVC]
     return False
 
 
-@njit(cache=True)
-def _cross_sphere(i, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP):
-    nx, ny, nz = IP[I_NX], IP[I_NY], IP[I_NZ]
-    _move_sphere(pos, vel, fo, i, T, 0.5 * FP[F_G])
-    face = io[O_XD, i]
-    _unlink(io, shead, _sphere_cell_index(io, i, IP), i)
-    ix, iy, iz = io[O_CX, i], io[O_CY, i], io[O_CZ, i]
-    if face == 0:
-        ix -= 1
-        if ix < 0:
-            ix = nx - 1
-            pos[i, 0] += FP[F_LX]
-    elif face == 1:
-        ix += 1
-        if ix >= nx:
-            ix = 0
-            pos[i, 0] -= FP[F_LX]
-    elif face == 2:
-        iy -= 1
-    elif face == 3:
-        iy += 1
-    elif face == 4:
-        iz -= 1
-        if iz < 0:
-            iz = nz - 1
-            pos[i, 2] += FP[F_LZ]
-    else:
-        iz += 1
-        if iz >= nz:
-            iz = 0
-            pos[i, 2] -= FP[F_LZ]
-    io[O_CX, i], io[O_CY, i], io[O_CZ, i] = ix, iy, iz
-    _link(io, shead, _sphere_cell_index(io, i, IP), i)
-    if _stale(i, fo, io):
-        predict_sphere(i, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-        return
-    x, y, z = pos[i, 0], pos[i, 1], pos[i, 2]
-    vx, vy, vz = vel[i, 0], vel[i, 1], vel[i, 2]
-    bt, bk, bp = fo[O_EVT, i], io[O_EVK, i], io[O_EVP, i]
-    # the layer of cells that just became adjacent
-    oxa, oxb, oya, oyb, oza, ozb = -1, 1, -1, 1, -1, 1
-    if face == 0:
-        oxb = -1
-    elif face == 1:
-        oxa = 1
-    elif face == 2:
-        oyb = -1
-    elif face == 3:
-        oya = 1
-    elif face == 4:
-        ozb = -1
-    else:
-        oza = 1
-    bt, bk, bp = _scan_spheres(i, T, x, y, z, vx, vy, vz, ix, iy, iz, oxa, oxb, oya, oyb, oza,
-                               ozb, pos, vel, fo, io, shead, FP, IP, bt, bk, bp)
-    if IP[I_NH] > 0 and iy >= IP[I_IYTOP]:
-        if face == 3 and iy == IP[I_IYTOP]:
-            oxa, oxb, oza, ozb = -1, 1, -1, 1  # just entered the layers that reach the hemispheres
-        if face != 2 and not (face == 3 and iy > IP[I_IYTOP]):
-            bt, bk, bp = _scan_hemis_for_sphere(T, x, y, z, vx, vy, vz, ix, iz, oxa, oxb, oza,
-                                                ozb, hpos, hvel, fo, io, hhead, FP, IP, bt, bk,
-                                                bp)
-    xt, xd = _crossing(x, y, z, vx, vy, vz, ix, iy, iz, True, FP, IP)
-    _store(i, T, bt, bk, bp, xt, xd, fo, io, tree, IP)
+# ---- shells, cells and lists --------------------------------------------------------------
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _cell_of(x, y, z, FP, IP):
+    ix = min(max(int(x / FP[F_WX]), 0), IP[I_NX] - 1)
+    iy = min(max(int(y / FP[F_WY]), 0), IP[I_NY] - 1)
+    iz = min(max(int(z / FP[F_WZ]), 0), IP[I_NZ] - 1)
+    return ix, iy, iz
 
 
-@njit(cache=True)
-def _cross_hemi(h, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP):
-    N, nx, nz = IP[I_N], IP[I_NX], IP[I_NZ]
-    _move_hemi(hpos, hvel, fo, h, N, T)
-    k = h - N
-    face = io[O_XD, h]
-    _unlink(io, hhead, io[O_CX, h] * nz + io[O_CZ, h], h)
-    ix, iz = io[O_CX, h], io[O_CZ, h]
-    if face == 0:
-        ix -= 1
-        if ix < 0:
-            ix = nx - 1
-            hpos[k, 0] += FP[F_LX]
-    elif face == 1:
-        ix += 1
-        if ix >= nx:
-            ix = 0
-            hpos[k, 0] -= FP[F_LX]
-    elif face == 4:
-        iz -= 1
-        if iz < 0:
-            iz = nz - 1
-            hpos[k, 1] += FP[F_LZ]
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _cell_index(io, o, IP):
+    return (io[o, O_CX] * IP[I_NY] + io[o, O_CY]) * IP[I_NZ] + io[o, O_CZ]
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _leave_cell(o, io, cells, ccount, IP):
+    """Take o out of its cell: the cell's last entry moves into o's slot."""
+    c = _cell_index(io, o, IP)
+    s = io[o, O_SLOT]
+    last = ccount[c] - 1
+    for a in range(4):
+        cells[c, s, a] = cells[c, last, a]
+    io[int(cells[c, s, 3]), O_SLOT] = s
+    ccount[c] = last
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _drop(nb, io, j, o):
+    """Remove o from j's list (order is irrelevant: swap with the last entry)."""
+    n = io[j, O_NBN]
+    for m in range(n):
+        if nb[j, m] == o:
+            nb[j, m] = nb[j, n - 1]
+            io[j, O_NBN] = n - 1
+            return
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _column(i, a, n):
+    """The a-th (0, 1, 2) periodic column around column i of n: i - 1, i, i + 1 wrapped, or
+    simply a when there are fewer than 3 columns (each then visited once)."""
+    if n < 3:
+        return a
+    j = i + a - 1
+    if j < 0:
+        return j + n
+    if j >= n:
+        return j - n
+    return j
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
+    """Give object o (at time T) a shell at its position and list the shells it overlaps.
+
+    The cells are slot arrays holding each member's shell centre and id side by side (x, y, z,
+    id as a float), so a scan reads one cache line per cell (a linked list cost 16 ns per member
+    in dependent loads, and separate id and centre arrays three cache misses per cell).
+
+    Returns False, having changed nothing but the periodic wrap of o's position, if o's list,
+    a new neighbour's list or o's new cell would run out of room (IP[I_CAP], IP[I_CELL_CAP]):
+    the caller stops without consuming the event, grows the arrays (keeping their contents) and
+    carries on, so that the trajectory is the one that larger arrays would have given.
+    """
+    N, nx, ny, nz, cap, P = IP[I_N], IP[I_NX], IP[I_NY], IP[I_NZ], IP[I_CAP], IP[I_PTREE]
+    Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
+    if o < N:
+        pos[o, 0] -= Lx * math.floor(pos[o, 0] / Lx)
+        pos[o, 2] -= Lz * math.floor(pos[o, 2] / Lz)
+        x, y, z = pos[o, 0], pos[o, 1], pos[o, 2]
     else:
-        iz += 1
-        if iz >= nz:
-            iz = 0
-            hpos[k, 1] -= FP[F_LZ]
-    io[O_CX, h], io[O_CZ, h] = ix, iz
-    _link(io, hhead, ix * nz + iz, h)
-    if _stale(h, fo, io):
-        predict_hemi(h, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-        return
-    oxa, oxb, oza, ozb = -1, 1, -1, 1
-    if face == 0:
-        oxb = -1
-    elif face == 1:
-        oxa = 1
-    elif face == 4:
-        ozb = -1
+        k = o - N
+        hpos[k, 0] -= Lx * math.floor(hpos[k, 0] / Lx)
+        hpos[k, 1] -= Lz * math.floor(hpos[k, 1] / Lz)
+        x, y, z = hpos[k, 0], Ly, hpos[k, 1]
+    ix, iy, iz = _cell_of(x, y, z, FP, IP)
+    c_new = (ix * ny + iy) * nz + iz
+    moving = io[o, O_CX] < 0 or c_new != _cell_index(io, o, IP)
+    if moving and ccount[c_new] >= IP[I_CELL_CAP]:
+        return False
+    reach = 1.0 + FP[F_SHELL] + _SHELL_SLACK
+    reach2 = reach * reach
+    # with fewer than 3 cells along a periodic axis every column is visited once
+    ax = 3 if nx >= 3 else nx
+    az = 3 if nz >= 3 else nz
+    # pass 1, into the scratch row nb[P], without branches on the distance test: every
+    # candidate is written to the next free entry and kept only if its shell overlaps
+    n_o = 0
+    full = cap - 1
+    for a in range(ax):
+        jx = _column(ix, a, nx)
+        for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+            for b in range(az):
+                jz = _column(iz, b, nz)
+                c = (jx * ny + jy) * nz + jz
+                for s in range(ccount[c]):
+                    dx = _mi(x - cells[c, s, 0], Lx)
+                    dy = y - cells[c, s, 1]
+                    dz = _mi(z - cells[c, s, 2], Lz)
+                    j = int(cells[c, s, 3])
+                    nb[P, n_o] = j
+                    n_o += 1 if (dx * dx + dy * dy + dz * dz < reach2) and j != o else 0
+                    if n_o >= full:
+                        return False
+    for m in range(n_o):
+        if io[nb[P, m], O_NBN] + 1 >= full:
+            return False
+    # commit: leave the old neighbours and cell, take the new ones
+    for m in range(io[o, O_NBN]):
+        _drop(nb, io, nb[o, m], o)
+    if io[o, O_CX] >= 0 and moving:
+        _leave_cell(o, io, cells, ccount, IP)
+    for m in range(n_o):
+        j = nb[P, m]
+        nb[o, m] = j
+        n_j = io[j, O_NBN]
+        nb[j, n_j] = o
+        io[j, O_NBN] = n_j + 1
+    io[o, O_NBN] = n_o
+    fo[o, O_R0X], fo[o, O_R0Y], fo[o, O_R0Z] = x, y, z
+    if moving:
+        s = ccount[c_new]
+        ccount[c_new] = s + 1
+        io[o, O_CX], io[o, O_CY], io[o, O_CZ], io[o, O_SLOT] = ix, iy, iz, s
     else:
-        oza = 1
-    hx, hz, hvx, hvz = hpos[k, 0], hpos[k, 1], hvel[k, 0], hvel[k, 1]
-    bt, bk, bp = _scan_for_hemi(h, T, hx, hz, hvx, hvz, ix, iz, oxa, oxb, oza, ozb, pos, vel,
-                                hpos, hvel, fo, io, shead, hhead, FP, IP, fo[O_EVT, h],
-                                io[O_EVK, h], io[O_EVP, h])
-    xt, xd = _crossing(hx, 0.0, hz, hvx, 0.0, hvz, ix, 0, iz, False, FP, IP)
-    _store(h, T, bt, bk, bp, xt, xd, fo, io, tree, IP)
+        s = io[o, O_SLOT]
+    cells[c_new, s, 0], cells[c_new, s, 1], cells[c_new, s, 2] = x, y, z
+    cells[c_new, s, 3] = float(o)
+    return True
 
 
 # ---- setup --------------------------------------------------------------------------------
-@njit(cache=True)
-def build(T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP):
-    """Put every object at time T in its cell and predict all events (the calendar's start).
+@njit(cache=True, _nrt=False, error_model="numpy")
+def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
+    """Put every object at time T, give it a shell and list, and predict all events (the
+    calendar's start). Returns False if a list ran out of room (then call it again with larger
+    arrays).
 
     Entirely determined by the arrays passed, so that a run resumed between two calls repeats
     the uninterrupted one: counters restart at 0 and the TC clocks at -inf.
     """
-    N, NH, nx, ny, nz, P = IP[I_N], IP[I_NH], IP[I_NX], IP[I_NY], IP[I_NZ], IP[I_PTREE]
-    Lx, Lz = FP[F_LX], FP[F_LZ]
-    wx, wy, wz = FP[F_WX], FP[F_WY], FP[F_WZ]
-    shead[:] = -1
-    hhead[:] = -1
+    N, NH, P = IP[I_N], IP[I_NH], IP[I_PTREE]
+    ccount[:] = 0
     for o in range(P):
-        fo[O_T, o] = T
-        fo[O_EVT, o] = INF
-        fo[O_XT, o] = INF
-        fo[O_KEY, o] = INF
-        fo[O_TLAST, o] = -INF
-        io[O_EVK, o] = EV_NONE
-        io[O_EVP, o] = -1
-        io[O_CNT, o] = 0
-    for i in range(N):
-        pos[i, 0] = pos[i, 0] % Lx
-        pos[i, 2] = pos[i, 2] % Lz
-        io[O_CX, i] = min(max(int(pos[i, 0] / wx), 0), nx - 1)
-        io[O_CY, i] = min(max(int(pos[i, 1] / wy), 0), ny - 1)
-        io[O_CZ, i] = min(max(int(pos[i, 2] / wz), 0), nz - 1)
-        _link(io, shead, _sphere_cell_index(io, i, IP), i)
-    for k in range(NH):
-        h = N + k
-        hpos[k, 0] = hpos[k, 0] % Lx
-        hpos[k, 1] = hpos[k, 1] % Lz
-        io[O_CX, h] = min(max(int(hpos[k, 0] / wx), 0), nx - 1)
-        io[O_CY, h] = 0
-        io[O_CZ, h] = min(max(int(hpos[k, 1] / wz), 0), nz - 1)
-        _link(io, hhead, io[O_CX, h] * nz + io[O_CZ, h], h)
-    tree_init(fo[O_KEY], tree, P)
-    for i in range(N):
-        predict_sphere(i, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
-    for k in range(NH):
-        predict_hemi(N + k, T, pos, vel, hpos, hvel, fo, io, shead, hhead, tree, FP, IP)
+        fo[o, O_T] = T
+        fo[o, O_EVT] = INF
+        fo[o, O_XT] = INF
+        fo[o, O_KEY] = INF
+        fo[o, O_TLAST] = -INF
+        fo[o, O_R0X] = INF
+        fo[o, O_R0Y] = INF
+        fo[o, O_R0Z] = INF
+        io[o, O_EVK] = EV_NONE
+        io[o, O_EVP] = -1
+        io[o, O_CNT] = 0
+        io[o, O_NBN] = 0
+        io[o, O_CX] = -1
+    ok = True
+    for o in range(N + NH):
+        ok = _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP) and ok
+    tree_init(fo, O_KEY, tree, P)
+    for o in range(N + NH):
+        predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+    return ok
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
+def exit_shell(o, T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
+    """Object o leaves its shell at T: a new shell and list, then a full prediction (new
+    neighbours' events need no update: the pair's time is found here, from o's side)."""
+    if o < IP[I_N]:
+        _move_sphere(pos, vel, fo, o, T, 0.5 * FP[F_G])
+    else:
+        _move_hemi(hpos, hvel, fo, o, IP[I_N], T)
+    if not _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
+        return False
+    predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+    return True
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
 def sync(T, pos, vel, hpos, hvel, fo, FP, IP):
     """Move every object to time T and wrap x, z into the periodic cell."""
     N, NH = IP[I_N], IP[I_NH]
@@ -505,39 +397,24 @@ def sync(T, pos, vel, hpos, hvel, fo, FP, IP):
         hpos[k, 1] = hpos[k, 1] % FP[F_LZ]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, error_model="numpy")
 def max_overlap(T, pos, vel, hpos, hvel, fo, FP, IP):
-    """Largest overlap [sigma] of any pair, wall or hemisphere at time T (brute force, O(N^2))."""
+    """Largest overlap [sigma] of any pair, wall or hemisphere at time T (brute force, O(N^2);
+    positions are recomputed per pair so that the kernel allocates nothing)."""
     N, NH = IP[I_N], IP[I_NH]
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
     hg = 0.5 * FP[F_G]
-    x = np.empty((N, 3))
-    for i in range(N):
-        d = T - fo[O_T, i]
-        x[i, 0] = pos[i, 0] + (vel[i, 0] + hg * d) * d
-        x[i, 1] = pos[i, 1] + vel[i, 1] * d
-        x[i, 2] = pos[i, 2] + vel[i, 2] * d
-    hx = np.empty((NH, 2))
-    for k in range(NH):
-        d = T - fo[O_T, N + k]
-        hx[k, 0] = hpos[k, 0] + hvel[k, 0] * d
-        hx[k, 1] = hpos[k, 1] + hvel[k, 1] * d
     worst = -INF
-    for i in range(N):
-        worst = max(worst, 0.5 - x[i, 1], x[i, 1] - (Ly - 0.5))
-        for j in range(i + 1, N):
-            dx = minimum_image(x[i, 0] - x[j, 0], Lx)
-            dy = x[i, 1] - x[j, 1]
-            dz = minimum_image(x[i, 2] - x[j, 2], Lz)
+    for i in range(N + NH):
+        xi, yi, zi, _, _, _ = _state_at(i, T, pos, vel, hpos, hvel, fo, N, Ly, hg)
+        if i < N:
+            worst = max(worst, 0.5 - yi, yi - (Ly - 0.5))
+        for j in range(i + 1, N + NH):
+            xj, yj, zj, _, _, _ = _state_at(j, T, pos, vel, hpos, hvel, fo, N, Ly, hg)
+            dx = (xi - xj) % Lx
+            dx = min(dx, Lx - dx)
+            dz = (zi - zj) % Lz
+            dz = min(dz, Lz - dz)
+            dy = yi - yj
             worst = max(worst, 1.0 - math.sqrt(dx * dx + dy * dy + dz * dz))
-        for k in range(NH):
-            dx = minimum_image(x[i, 0] - hx[k, 0], Lx)
-            dy = x[i, 1] - Ly
-            dz = minimum_image(x[i, 2] - hx[k, 1], Lz)
-            worst = max(worst, 1.0 - math.sqrt(dx * dx + dy * dy + dz * dz))
-    for k in range(NH):
-        for m in range(k + 1, NH):
-            dx = minimum_image(hx[k, 0] - hx[m, 0], Lx)
-            dz = minimum_image(hx[k, 1] - hx[m, 1], Lz)
-            worst = max(worst, 1.0 - math.sqrt(dx * dx + dz * dz))
     return worst
