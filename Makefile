@@ -28,6 +28,7 @@ validate: $(VENV)/.installed
 
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/bench_timestep.py
+	$(BIN)/python benchmarks/bench_event.py
 
 clean:
 	rm -rf $(VENV) runs build src/*.egg-info

@@ -6,8 +6,9 @@ asserts on time. Usage::
 
     NUMBA_NUM_THREADS=1 python benchmarks/bench_event.py [N ...] [--seconds S] [--profile]
 
-``--profile`` times the loop with and without its parts (cell crossings share, stale events,
-predictions per event) from the engine's own statistics.
+The table reports, per collision, calendar events, shell exits (``exits/coll``) and stale
+events. ``--shells D [D ...]`` instead measures the first size against the shell thickness
+delta of the neighbour lists (the engine's SHELL).
 """
 from __future__ import annotations
 
@@ -71,13 +72,24 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("sizes", nargs="*", type=int, default=[4000, 32000])
     ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--shells", nargs="*", type=float, default=None)
     args = ap.parse_args(argv)
+    if args.shells:
+        from granwall.engines import event as event_engine
+        n = args.sizes[0]
+        print(f"{'delta':>6s} {'coll/s':>10s} {'ev/coll':>8s} {'exits/coll':>10s} {'stale/coll':>10s}")
+        for delta in args.shells:
+            event_engine.SHELL = delta
+            r = bench(elastic_config(n), args.seconds, f"delta={delta}")
+            print(f"{delta:6.2f} {r['coll_per_s']:10.3e} {r['events_per_coll']:8.2f} "
+                  f"{r['crossings_per_coll']:10.2f} {r['stale_per_coll']:10.2f}")
+        return None
     rows = [bench(elastic_config(n), args.seconds, f"elastic nu=0.30 N~{n}")
             for n in args.sizes]
     rows.append(bench(config.load(overrides=['run.engine="event"']), args.seconds,
                       "default cell (Fig. 2)"))
     print(f"{'case':26s} {'N':>7s} {'coll/s':>10s} {'ns/coll':>8s} {'ev/coll':>8s} "
-          f"{'cross/coll':>10s} {'stale/coll':>10s} {'MiB':>7s} {'cpu/wall':>8s}")
+          f"{'exits/coll':>10s} {'stale/coll':>10s} {'MiB':>7s} {'cpu/wall':>8s}")
     for r in rows:
         print(f"{r['case']:26s} {r['N']:7d} {r['coll_per_s']:10.3e} {r['ns_per_coll']:8.0f} "
               f"{r['events_per_coll']:8.2f} {r['crossings_per_coll']:10.2f} "

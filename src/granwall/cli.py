@@ -21,6 +21,11 @@ RESULT_ROWS = [
 ]
 
 
+#: share of sphere collisions the TC guard may touch before a run's results are flagged (the
+#: e^p = 0.2 points of Fig. 5 reach 1.5-13 %, and their r moves with run.tc)
+TC_TRUSTED = 0.01
+
+
 def _fmt(v: float) -> str:
     return f"{v:.5g}" if isinstance(v, (int, float)) else str(v)
 
@@ -34,6 +39,11 @@ def results_table(summary: dict) -> str:
     lines.append(f"{summary['n_particles']} spheres, {summary['n_hemispheres']} hemispheres, "
                  f"{summary['collisions']:,} collisions in {summary['elapsed_s']:.1f} s "
                  f"({summary['collisions_per_s']:.3g} collisions/s)")
+    tc = summary.get("tc_fraction", 0.0) or 0.0
+    if tc > TC_TRUSTED:
+        lines.append(f"WARNING: the TC guard made {tc:.1%} of the sphere collisions elastic "
+                     f"(more than {TC_TRUSTED:.0%}): the flow is collapsing onto the wall and "
+                     "these numbers depend on run.tc; do not trust them")
     return "\n".join(lines)
 
 

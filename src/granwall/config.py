@@ -85,8 +85,8 @@ class Run(_Section):
     """Engine and protocol (II.A, II.D). Durations count bottom-wall collisions per particle."""
 
     engine: Literal["timestep", "event"] = Field(
-        "timestep", description='"timestep" (the paper\'s overlap integrator, II.A; the default) or '
-                                '"event" (exact, event-driven; can collapse at mu = inf)')
+        "event", description='"event" (exact, event-driven; the default) or "timestep" (the '
+                             'paper\'s overlap integrator, II.A, with run.tolerance)')
     tc: float = Field(
         1.0e-5, ge=0.0, le=1.0,
         description="TC-model time t_c [sigma/sqrt(T0)] of the event engine: a collision of a "

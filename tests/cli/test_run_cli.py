@@ -41,3 +41,16 @@ def test_run_with_progress_bar(tmp_path, capsys):
                "--set", "measure.sample_interval=0.25"])
     assert rc == 0
     assert "measure" in capsys.readouterr().err
+
+
+def test_results_table_flags_runs_the_tc_guard_shaped():
+    """A run whose collisions the TC guard touched beyond 1 % gets a warning under its table."""
+    from granwall.cli import RESULT_ROWS, TC_TRUSTED, results_table
+
+    keys = [k for row in RESULT_ROWS for k in (row[0], row[0] + "_err")]
+    summary = {k: 1.0 for k in keys} | {"n_particles": 118, "n_hemispheres": 25,
+                                        "collisions": 10, "elapsed_s": 1.0,
+                                        "collisions_per_s": 10.0}
+    assert "WARNING" not in results_table(summary | {"tc_fraction": TC_TRUSTED / 2})
+    text = results_table(summary | {"tc_fraction": 0.13})
+    assert "WARNING" in text and "13.0%" in text

@@ -14,7 +14,7 @@ def test_defaults_are_the_fig2_case():
     assert (cfg.cell.Lx, cfg.cell.Ly, cfg.cell.Lz) == (5.9, 5.9, 5.9)
     assert cfg.cell.volume_fraction == 0.30 and cfg.cell.thermostat_fraction == 0.57
     assert cfg.n_particles() == 118 and cfg.n_hemispheres() == 25
-    assert (cfg.run.settle, cfg.run.measure, cfg.run.engine) == (80, 40, "timestep")
+    assert (cfg.run.settle, cfg.run.measure, cfg.run.engine) == (80, 40, "event")
 
 
 def test_toml_file_and_overrides(tmp_path):

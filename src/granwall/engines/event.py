@@ -37,7 +37,7 @@ COLLAPSE_FACTOR = 1e-3
 WINDOW_PER_OBJECT = 20
 #: largest overlap [sigma] tolerated by the debug check (round-off is ~1e-15)
 OVERLAP_TOLERANCE = 1e-9
-#: shell thickness delta [sigma] of the neighbour lists (benchmarks/bench_event.py --shells
+#: shell thickness delta [sigma] of the neighbour lists (`bench_event.py 4000 --shells ...`
 #: measured the cost against it); clipped in narrow boxes so that images stay unique
 SHELL = 0.8
 #: renumber the spheres by cell at each advance above this many (memory locality: without it

@@ -14,7 +14,7 @@ both are inside their shells only neighbours can touch. Leaving the shell is an 
 "exit", replacing the cell crossings of a plain cell list): the object takes a new shell at its
 current position and its list is rebuilt from a search grid of cells at least sigma + delta
 wide, binned by r0, so that the grid changes only at exits. A collision then predicts against a
-handful of listed neighbours (about 6 at nu = 0.3 for delta = 0.4) instead of 27 cells.
+handful of listed neighbours (about 13 at nu = 0.3 for delta = 0.8) instead of 27 cells.
 
 Each object keeps its earliest predicted collision (time, kind, partner, partner's collision
 counter) and its exit time; the earlier of the two is its key in the tournament tree of
