@@ -217,3 +217,30 @@ def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where):
     assert np.array_equal(got, want)
     for k, v in ample_state.snapshot().items():
         assert np.array_equal(v, tight_state.snapshot()[k]), k
+
+
+def _squeezed_sphere(tc):
+    """A sphere at rest touching two hemispheres that converge on it (mu = inf, beta0 = 0.8)."""
+    cfg = _cfg("wall.e=0.8", "wall.mu=inf", "wall.beta0=0.8", f"run.tc={tc}", "flow.shear=0")
+    L, depth, u = 5.9, 0.846, 0.7
+    a = math.sqrt(1.0 - depth**2)  # both centre distances are exactly sigma
+    s = State(pos=np.array([[2.95, L - depth, 2.95]]), vel=np.zeros((1, 3)),
+              spin=np.zeros((1, 3)), hpos=np.array([[2.95 - a, 2.95], [2.95 + a, 2.95]]),
+              hvel=np.array([[u, 0.0], [-u, 0.0]]), box=np.array([L, L, L]))
+    return cfg, s
+
+
+def test_squeeze_between_hemispheres_loops_without_guard_and_escapes_with_it():
+    """Sequential collisions with two converging, infinitely massive hemispheres at one instant
+    map the sphere's velocity onto itself: time stops (the collapse guard fires at t = 0).
+    Within t_c of its previous collision the sphere meets a hemisphere smooth and elastic, and
+    it escapes downwards after a couple of collisions."""
+    cfg, s = _squeezed_sphere(0.0)
+    with pytest.raises(InelasticCollapse):
+        EventDriven(cfg, s).advance(until=0.5, max_events=200_000)
+    assert s.time == 0.0
+    cfg, s = _squeezed_sphere(1e-5)
+    eng = EventDriven(cfg, s)
+    eng.advance(until=0.5, max_events=200_000)
+    assert s.time == 0.5 and s.counters[3] <= 4 and eng.tc_collisions >= 1
+    assert s.vel[0, 1] < 0.0 and s.pos[0, 1] < s.box[1] - 1.0
