@@ -51,6 +51,14 @@ def _restitution(e, T, i, j, fo, FP, stats):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
+def _collided(i, T, fo, io):
+    """Sphere i collided at T: its counter invalidates the events predicted with it, and the
+    TC model keeps the time."""
+    io[i, O_CNT] += 1
+    fo[i, O_TLAST] = T
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     hg = 0.5 * FP[F_G]
     _move_sphere(pos, vel, fo, i, T, hg)
@@ -66,10 +74,8 @@ def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     e = _restitution(FP[F_EP], T, i, j, fo, FP, stats)
     collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, e, FP[F_MUP], FP[F_BP], jbuf)
     counters[K_SS] += 1
-    io[i, O_CNT] += 1
-    io[j, O_CNT] += 1
-    fo[i, O_TLAST] = T
-    fo[j, O_TLAST] = T
+    _collided(i, T, fo, io)
+    _collided(j, T, fo, io)
     return True
 
 
@@ -98,8 +104,7 @@ def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
     counters[K_BOTTOM] += 1
     if slid:
         counters[K_SLIDING] += 1
-    io[i, O_CNT] += 1
-    fo[i, O_TLAST] = T
+    _collided(i, T, fo, io)
     return True
 
 
@@ -112,8 +117,7 @@ def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     collide_sphere_fixed(vel, spin, i, 0.0, -1.0, 0.0, FP[F_U], 0.0, 0.0, e, FP[F_MUW],
                          FP[F_BW], jbuf)
     counters[K_TOP] += 1
-    io[i, O_CNT] += 1
-    fo[i, O_TLAST] = T
+    _collided(i, T, fo, io)
     return True
 
 
@@ -158,8 +162,7 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
     e = _restitution(FP[F_EP], T, i, -1, fo, FP, stats)
     collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[F_BP], jbuf)
     counters[K_HEMI] += 1
-    io[i, O_CNT] += 1
-    fo[i, O_TLAST] = T
+    _collided(i, T, fo, io)
     return True
 
 
