@@ -17,8 +17,6 @@ import math
 import resource
 import time
 
-import numpy as np
-
 from granwall import config
 from granwall.engines.event import EventDriven
 from granwall.protocol import total_collisions

@@ -103,6 +103,14 @@ def _pyplot():
     return plt
 
 
+def _save(fig, path) -> Path:
+    """Write the figure to ``path`` and free it."""
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    _pyplot().close(fig)
+    return path
+
+
 def _band(ax, y, v, e, **kw):
     line, = ax.plot(y, v, **kw)
     ax.fill_between(y, v - e, v + e, color=line.get_color(), alpha=0.25, lw=0)
@@ -196,10 +204,7 @@ def plot_profiles(ds, path) -> Path:
     fig.suptitle(f"strip profiles, strip width {ds.attrs.get('strip_width', float('nan')):g} "
                  rf"$\sigma$, {ds.attrs.get('realizations', '?')} realizations; "
                  rf"T at the wall = {float(T_local[0]):.4g} $T_0$; bands: $\pm$1 std. error")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def flux_maxwellian(ux, uy, uz):
@@ -279,10 +284,7 @@ def plot_histograms(ds, path) -> Path:
     fig.suptitle(rf"bottom-wall impacts: $N_c$ = {nc:,}, T = {ds.attrs.get('T', math.nan):.4g} "
                  rf"$T_0$, $\tau$ = {ds.attrs.get('tau', math.nan):.4g} $T_0$; bins "
                  r"$\lambda_a = s_a/10$; error bars: counting noise")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def show(run_dir, plot: bool = False, plot_dir=None, out=print) -> int:

@@ -46,14 +46,14 @@ def test_reproducible_from_seed_and_snapshot_roundtrip():
 
 
 def test_sorting_spheres_by_cell_only_renumbers_them():
-    """TimeStepping renumbers large systems by grid cell (cache locality); rows move together."""
+    """The engines renumber large systems by grid cell (cache locality); rows move together."""
     from granwall.engines.timestep import TimeStepping
     cfg = config.load(overrides=["cell.Lx=16", "cell.Ly=16", "cell.Lz=16"])
     s = initial_state(cfg)
     s.spin[:] = np.random.default_rng(0).normal(size=s.spin.shape)
     before = {tuple(np.r_[p, v, w]) for p, v, w in zip(s.pos, s.vel, s.spin)}
     eng = TimeStepping(cfg, s)
-    eng._sort_spheres()
+    s.renumber_by_cell(eng._gshape)
     after = {tuple(np.r_[p, v, w]) for p, v, w in zip(s.pos, s.vel, s.spin)}
     assert before == after and s.n > 2000
     cells = np.floor(s.pos / s.box * eng._gshape).astype(int)

@@ -92,7 +92,7 @@ class TimeStepping:
         # two calls repeats the uninterrupted run bit for bit
         self._lists[:] = 0
         if s.n > 2000:
-            self._sort_spheres()
+            self.state.renumber_by_cell(self._gshape)  # memory locality
         k = kt.advance(s.pos, s.vel, s.spin, s.hpos, s.hvel, s.box, self.hshape, self.params,
                        s.clock, s.counters, s.adapt, int(n_impacts), int(max_steps),
                        float(until), buf,
@@ -108,10 +108,6 @@ class TimeStepping:
                 "integrator cannot resolve this flow (a collapsing, very dissipative layer); "
                 "try run.engine = \"event\"")
         return buf[:k]
-
-    def _sort_spheres(self) -> None:
-        """Renumber the spheres by grid cell (see State.renumber_by_cell)."""
-        self.state.renumber_by_cell(self._gshape)
 
     def warm_up(self) -> None:
         """Compile the kernels (on a copy of the state) so that timings exclude compilation."""

@@ -8,7 +8,6 @@ reads one cache line per level: reading the keys from the particles' records ins
 miss per level and made a collision 3.4x dearer at N = 256,000 than at 4,000. Stale events are not removed: each carries the
 collision counter of its partner and is checked when it reaches the root (lazy invalidation).
 """
-import numpy as np
 from numba import njit
 
 

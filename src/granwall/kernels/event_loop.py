@@ -23,11 +23,11 @@ from .collision import collide_disks, collide_sphere_fixed, collide_sphere_spher
 from .event_predict import (
     EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_BP, F_BW, F_COLLAPSE, F_EP, F_EW, F_G, F_LX,
     F_LY, F_LZ, F_MUP, F_MUW, F_OVERLAP_TOL, F_TC, F_U, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
-    I_TARGET, I_WINDOW,
-    O_CNT, O_EVK, O_EVP, O_EVT, O_KEY, O_TLAST, O_XT, S_COLLISIONS, S_CROSSINGS, S_EVENTS,
-    S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_COLLAPSE,
-    STATUS_BUILD_FULL, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK, STATUS_OVERLAP, _move_hemi,
-    _move_sphere, _stale, build, exit_shell, max_overlap, predict, sync)
+    I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_TLAST, O_XT, S_COLLISIONS, S_CROSSINGS,
+    S_EVENTS, S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_BUILD_FULL,
+    STATUS_COLLAPSE, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK,
+    STATUS_OVERLAP, _move_hemi, _move_sphere, _stale, build, exit_shell, max_overlap, predict,
+    sync)
 from .calendar import tree_root
 from .grid import minimum_image
 from .timestep import (I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_Y, I_Z,
@@ -154,12 +154,10 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
     # 2-cycle of 6e4 collisions at one T). Within t_c of the sphere's previous collision, a
     # hemisphere is therefore met smooth as well as elastic; reflections off two converging
     # smooth bodies end, since each one adds to the speed along their opening.
-    mu = FP[F_MUP]
-    if T - fo[i, O_TLAST] < FP[F_TC]:
-        if FP[F_EP] == 1.0 and mu > 0.0:
-            stats[S_TC] += 1.0  # _restitution counts the inelastic case
-        mu = 0.0
-    e = _restitution(FP[F_EP], T, i, -1, fo, FP, stats)
+    e, mu = FP[F_EP], FP[F_MUP]
+    if T - fo[i, O_TLAST] < FP[F_TC] and (e < 1.0 or mu > 0.0):
+        stats[S_TC] += 1.0
+        e, mu = 1.0, 0.0
     collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[F_BP], jbuf)
     counters[K_HEMI] += 1
     _collided(i, T, fo, io)

@@ -41,7 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from ..kernels import timestep as kt
-from .segments import strip_weights_first
+from .segments import wall_strip_moments
 
 HALF = 20          # bins -20 .. 20 in each direction
 N_BINS = 2 * HALF + 1
@@ -123,17 +123,7 @@ class ImpactHistogram:
 
     def sample(self, state) -> None:
         """Mass-weighted sums of the wall strip, for T, tau, <c>_0 and <omega>_0."""
-        y = state.pos[:, 1]
-        w = strip_weights_first(y, self.strip_width)
-        sel = (w > 0) & (y >= 0.5)
-        w = w[sel]
-        c = state.vel[sel]
-        o = state.spin[sel]
-        self.wall[W_W] += w.sum()
-        self.wall[W_C] += w @ c
-        self.wall[W_C2] += w @ np.sum(c * c, axis=1)
-        self.wall[W_O] += w @ o
-        self.wall[W_O2] += w @ np.sum(o * o, axis=1)
+        self.wall += wall_strip_moments(state, self.strip_width)  # laid out as W_*
         self._cache = None
 
     def next_batch(self) -> None:

@@ -25,3 +25,27 @@ def fraction_in_strip(y, lower, upper):
 def strip_weights_first(y, width):
     """Fraction of each sphere's volume inside the strip nearest the bottom wall, [0, width)."""
     return fraction_in_strip(y, 0.0, width)
+
+
+def wall_strip_moments(state, width) -> np.ndarray:
+    """Mass-weighted sums of one realization over the strip nearest the bottom wall, [0, width):
+    (sum w, sum w c (3), sum w |c|^2, sum w omega (3), sum w |omega|^2), w the volume fraction of
+    each sphere inside the strip.
+
+    A sphere found inside the wall (y < 1/2; only the overlap integrator leaves one there) is
+    time the integrator adds to an impact, not a sphere of the flow, and is left out: it carries
+    its just-reflected velocity, and keeping it biased T high by 4 sigma at equilibrium.
+    """
+    y = state.pos[:, 1]
+    w = strip_weights_first(y, width)
+    sel = (w > 0) & (y >= 0.5)
+    w = w[sel]
+    c = state.vel[sel]
+    o = state.spin[sel]
+    out = np.empty(9)
+    out[0] = w.sum()
+    out[1:4] = w @ c
+    out[4] = w @ np.sum(c * c, axis=1)
+    out[5:8] = w @ o
+    out[8] = w @ np.sum(o * o, axis=1)
+    return out

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from ..kernels import timestep as kt
-from .segments import strip_weights_first
+from .segments import wall_strip_moments
 
 # accumulator layout, one row per batch
 (A_TIME, A_IMPACTS, A_SLIDING, A_JX, A_JY, A_JZ, A_DISSIPATION, A_W, A_WCX, A_WCY, A_WCZ,
@@ -89,24 +89,11 @@ class WallFluxes:
     def sample(self, state) -> None:
         """Add one realization: mass-weighted moments of the strip 0 <= y <= strip_width.
 
-        Only spheres with y >= 1/2 count (see below); the statistics are ratios of weighted sums,
-        so no reweighting is needed.
+        Only spheres with y >= 1/2 count (see segments.wall_strip_moments); the statistics are
+        ratios of weighted sums, so no reweighting is needed.
         """
         a = self.acc[self.batch]
-        y = state.pos[:, 1]
-        w = strip_weights_first(y, self.strip_width)
-        # a sphere found inside the wall (y < 1/2, only the overlap integrator leaves one there)
-        # is time the integrator adds to an impact, not a sphere of the flow: leave it out (it
-        # carries its just-reflected velocity; keeping it biased T high by 4 sigma at equilibrium)
-        sel = (w > 0) & (y >= 0.5)
-        w = w[sel]
-        c = state.vel[sel]
-        o = state.spin[sel]
-        a[A_W] += w.sum()
-        a[A_WCX:A_WCZ + 1] += w @ c
-        a[A_WC2] += w @ np.sum(c**2, axis=1)
-        a[A_WOX:A_WOZ + 1] += w @ o
-        a[A_WO2] += w @ np.sum(o**2, axis=1)
+        a[A_W:A_WO2 + 1] += wall_strip_moments(state, self.strip_width)
         a[A_REALIZATIONS] += 1
 
     def next_batch(self) -> None:
