@@ -1,6 +1,6 @@
 """Time a parameter matrix end to end, and say where the time goes (not a test).
 
-    python benchmarks/bench_matrix.py campaigns/quick_matrix.toml [--out DIR] [--workers N]
+    python benchmarks/bench_matrix.py quick_matrix [--out DIR] [--workers N]
                                       [--serial] [--refit]
 
 Runs the sweep into a fresh folder (default: a temporary one; an existing --out is resumed, which

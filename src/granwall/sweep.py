@@ -138,9 +138,10 @@ def matrix_from_dict(data: dict, source: str = "") -> Matrix:
 
 
 def load_matrix(path) -> Matrix:
-    p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"matrix file {str(p)!r} does not exist")
+    """Read a matrix TOML: a file's path, or the name of a shipped campaign (``quick_matrix``,
+    ``fig02``; see :mod:`granwall.campaigns`)."""
+    from .campaigns import resolve
+    p = resolve(path, what="matrix file")
     try:
         data = tomllib.loads(p.read_text())
     except tomllib.TOMLDecodeError as err:

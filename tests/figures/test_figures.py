@@ -19,7 +19,7 @@ from granwall.figures import FIGURES, draw, save  # noqa: E402
 from granwall.figures import campaigns as camp  # noqa: E402
 
 FIXTURE = Path(__file__).parent / "fixture"
-CAMPAIGNS = Path(__file__).resolve().parents[2] / "campaigns"
+CAMPAIGNS = Path(camp.shipped_campaigns.__file__).parent   # shipped as package data
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,4 @@
-"""Running the figure campaigns (``campaigns/NAME.toml``) with the sweep machinery.
+"""Running the figure campaigns (``granwall/campaigns/NAME.toml``) with the sweep machinery.
 
 Results of campaign NAME live in ``RESULTS/NAME`` (full runs) or ``RESULTS/NAME.quick``
 (``--quick``: short runs, three or five values of each series). A campaign whose points are all
@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Optional
 
+from .. import campaigns as shipped_campaigns
 from .. import sweep
 from ..config import ConfigError, apply_overrides
 from ..series import is_done
@@ -34,22 +35,16 @@ class QuickSettings:
 QUICK = QuickSettings()
 
 
-def campaign_dir() -> Path:
+def campaign_path(name: str) -> Path:
+    """The file of campaign ``name``: ``$GRANWALL_CAMPAIGNS/NAME.toml`` when that variable is set,
+    else the shipped one (:mod:`granwall.campaigns`) or a user's TOML file given by path."""
     env = os.environ.get("GRANWALL_CAMPAIGNS")
     if env:
-        return Path(env)
-    here = Path(__file__).resolve()
-    for parent in here.parents:
-        if (parent / "campaigns").is_dir():
-            return parent / "campaigns"
-    return Path("campaigns")
-
-
-def campaign_path(name: str) -> Path:
-    p = campaign_dir() / f"{name}.toml"
-    if not p.is_file():
-        raise ConfigError(f"campaign {name!r}: no file {p}")
-    return p
+        p = Path(env) / f"{name}.toml"
+        if not p.is_file():
+            raise ConfigError(f"campaign {name!r}: no file {p} (GRANWALL_CAMPAIGNS={env})")
+        return p
+    return shipped_campaigns.resolve(name)
 
 
 def folder(results, name: str, quick: bool) -> Path:
