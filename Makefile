@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 OUT    ?= runs/default
 
-.PHONY: run test validate bench clean
+.PHONY: run test validate bench docs clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,9 +26,17 @@ test: $(VENV)/.installed
 validate: $(VENV)/.installed
 	$(BIN)/python -m pytest -q -m slow
 
+## the documentation site, warnings treated as errors; tutorials execute (docs/_build/html/index.html)
+docs: $(VENV)/.docs-installed
+	$(BIN)/sphinx-build -W --keep-going -E -b html docs docs/_build/html
+
+$(VENV)/.docs-installed: pyproject.toml $(VENV)/.installed
+	$(BIN)/python -m pip install -e '.[test,sweep,docs]'
+	touch $@
+
 bench: $(VENV)/.installed
 	$(BIN)/python benchmarks/bench_timestep.py
 	$(BIN)/python benchmarks/bench_event.py
 
 clean:
-	rm -rf $(VENV) runs build src/*.egg-info
+	rm -rf $(VENV) runs build src/*.egg-info docs/_build docs/generated docs/jupyter_execute

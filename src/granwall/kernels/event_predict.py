@@ -12,7 +12,7 @@ per neighbour instead of two made predictions 20 % faster at N = 256,000.
 
 Neighbour lists with shells (Smallenburg, Eur. Phys. J. E 45, 22 (2022)): each object owns a
 shell, a ball of radius delta/2 about a reference point r0 (its position when the shell was
-made). Two objects are neighbours when their shells overlap, |r0_i - r0_j| < sigma + delta; while
+made). Two objects are neighbours when their shells overlap, ``|r0_i - r0_j| < sigma + delta``; while
 both are inside their shells only neighbours can touch. Leaving the shell is an event (the
 "exit", replacing the cell crossings of a plain cell list): the object takes a new shell at its
 current position and its list is rebuilt from a search grid of cells at least sigma + delta

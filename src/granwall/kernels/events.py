@@ -36,7 +36,7 @@ _ROUNDOFF_C = -1e-9
 
 @njit(cache=True)
 def pair_time(dx, dy, dz, vx, vy, vz):
-    """Time until two unit spheres at separation d, relative velocity v, touch (|d| = 1).
+    """Time until two unit spheres at separation d, relative velocity v, touch (``|d| = 1``).
 
     Straight relative motion. Returns 0 for an overlapping approaching pair, ``inf`` when the
     pair recedes or misses. Uses the cancellation-free root c / (-b + sqrt(b^2 - v^2 c)).
@@ -157,8 +157,8 @@ def hemisphere_time(dx, dy, dz, wx, wy, wz, a):
 
     Notes
     -----
-    With a = 0 this is :func:`pair_time`. Otherwise f(t) = |d(t)|^2 - 1 is a quartic. Its roots are
-    isolated exactly, with no chance of missing one: contact needs |d_y|, |d_z|, |d_x| <= 1, which
+    With a = 0 this is :func:`pair_time`. Otherwise ``f(t) = |d(t)|^2 - 1`` is a quartic. Its roots are
+    isolated exactly, with no chance of missing one: contact needs ``|d_y|, |d_z|, |d_x| <= 1``, which
     bounds the search to one finite window; f'' is a quadratic whose roots (closed form) split the
     window into pieces where f' is monotone; the roots of f' there (bisection) split it into pieces
     where f is monotone, and the first piece on which f goes from >= 0 to < 0 holds the contact,

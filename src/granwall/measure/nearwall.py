@@ -23,12 +23,12 @@ y = sigma/2, [0.48, 0.60) for w = 0.12):
   Maxwellian.)
 - ``eta`` = N / (rho_p (1 + e) Cy2_incoming), rho_p = 6/pi (Fig. 28); Eq. (37) predicts
   eta = <=nu=>_{sigma/2}. N = sum of J_y / (Lx Lz t) over the bottom-wall impacts. Since
-  J_y = m (1 + e) |c_y| exactly, eta / nu_center_contact_fit - 1 measures only how far the
-  contact strip's <=C_y^- C_y^-=> is from the flux of |c_y| per contact density.
+  J_y = m (1 + e) ``|c_y|`` exactly, eta / nu_center_contact_fit - 1 measures only how far the
+  contact strip's <=C_y^- C_y^-=> is from the flux of ``|c_y|`` per contact density.
 - ``Xi_norm`` = Xi sigma^3 / sqrt(T), Xi = impacts / (Lx Lz t) (Eq. (39), Fig. 30), T = ``T_wall``.
 - ``T_wall``, ``tau_wall``: mass-averaged temperatures of the first strip (WallFluxes' T, tau but
   without the spheres inside the wall, see profiles); ``tau_over_T`` (Fig. 21).
-- ``spin_wall_norm`` = |<omega_z>_0| (sigma/2) / sqrt(3T), first strip (Figs. 12, 33).
+- ``spin_wall_norm`` = ``|<omega_z>_0| (sigma/2) / sqrt(3T)``, first strip (Figs. 12, 33).
 - ``CxCy_over_trCC``, ``CyCy_over_trCC``, ``OxOx_over_trOO``, ``OyOy_over_trOO``,
   ``OzOz_over_trOO``: anisotropies of the first strip's mass-averaged second moments (Fig. 24).
 - ``y_center_peak``, ``nu_center_peak``, ``y_mass_peak``, ``nu_mass_peak``: position and height

@@ -29,7 +29,7 @@ def strip_weights_first(y, width):
 
 def wall_strip_moments(state, width) -> np.ndarray:
     """Mass-weighted sums of one realization over the strip nearest the bottom wall, [0, width):
-    (sum w, sum w c (3), sum w |c|^2, sum w omega (3), sum w |omega|^2), w the volume fraction of
+    (sum w, sum w c (3), sum w ``|c|^2``, sum w omega (3), sum w ``|omega|^2``), w the volume fraction of
     each sphere inside the strip.
 
     A sphere found inside the wall (y < 1/2; only the overlap integrator leaves one there) is

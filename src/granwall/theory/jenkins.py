@@ -233,7 +233,7 @@ def dissipation_no_sliding(r, e, beta0):
     Returns
     -------
     ndarray or numpy scalar
-        D / (N sqrt(3T)) [-]; zero for elastic (e = 1), perfectly smooth or rough (|beta0| = 1)
+        D / (N sqrt(3T)) [-]; zero for elastic (e = 1), perfectly smooth or rough (``|beta0| = 1``)
         walls.
     """
     r, e, beta0 = check_r(r), check_e(e), check_beta0(beta0)
