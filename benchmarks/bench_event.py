@@ -43,7 +43,7 @@ def bench(cfg, seconds: float, label: str) -> dict:
     eng = EventDriven(cfg, s)
     eng.warm_up()
     t_setup = time.process_time()
-    eng.advance(max_events=5 * s.n)  # leave the initial array (and time one rebuild of all lists)
+    eng.advance(max_iterations=5 * s.n)  # leave the initial array (and time one rebuild of all lists)
     t_setup = time.process_time() - t_setup
     c0 = total_collisions(s.counters)
     ev0 = int(s.counters[5])
@@ -52,7 +52,7 @@ def bench(cfg, seconds: float, label: str) -> dict:
     w0 = time.perf_counter()
     stale = cross = 0
     while time.process_time() - t0 < seconds:
-        eng.advance(max_events=max(20 * s.n, 100_000))  # each call rebuilds every list: O(N)
+        eng.advance(max_iterations=max(20 * s.n, 100_000))  # each call rebuilds every list: O(N)
         stale += eng.last["stale"]
         cross += eng.last["crossings"]
     dt = time.process_time() - t0

@@ -26,23 +26,12 @@ from .io import read_npz, write_json, write_npz
 from .measure.histograms import ImpactHistogram
 from .measure.profiles import StripProfiles
 from .measure.wall import WallFluxes
+from .engines import make_engine
 from .state import (COUNT_BOTTOM, COUNT_HEMI_HEMI, COUNT_HEMISPHERE, COUNT_SLIDING_BOTTOM,
                     COUNT_SPHERE_SPHERE, COUNT_STEPS, COUNT_TOP_FLAT, State, initial_state)
-from .state import ADAPT_OVERLAP_TOTAL, ADAPT_OVERLAP_TOTAL_COUNT
 
 SUMMARY_FILE = "summary.json"
 CHECKPOINT_FILE = "state.npz"
-
-
-def make_engine(cfg: RunConfig, state: State):
-    """The engine named by ``run.engine``."""
-    if cfg.run.engine == "timestep":
-        from .engines.timestep import TimeStepping
-        return TimeStepping(cfg, state)
-    if cfg.run.engine == "event":
-        from .engines.event import EventDriven
-        return EventDriven(cfg, state)
-    raise config_mod.ConfigError(f"run.engine: unknown engine {cfg.run.engine!r}")
 
 
 def default_observers(cfg: RunConfig) -> list:
@@ -213,10 +202,10 @@ class CaseRun:
     def _advance(self, n_impacts: int = 2**62, until: float = float("inf")) -> np.ndarray:
         """Run the engine to ``n_impacts`` wall impacts or time ``until``; keep the books."""
         t0 = time.perf_counter()
-        tc0 = getattr(self.engine, "tc_collisions", 0)
+        tc0 = self.engine.stats()["tc_collisions"]
         impacts = self.engine.advance(n_impacts, until=until)
         self.progress.engine_seconds += time.perf_counter() - t0
-        self.progress.tc_collisions += getattr(self.engine, "tc_collisions", 0) - tc0
+        self.progress.tc_collisions += self.engine.stats()["tc_collisions"] - tc0
         self.progress.impacts += len(impacts)
         return impacts
 
@@ -249,8 +238,7 @@ class CaseRun:
                 obs.start(self.state.time)
             p.counters_at_measure = [int(c) for c in self.state.counters]
             p.collisions_at_measure = total_collisions(self.state.counters)
-            self.state.adapt[ADAPT_OVERLAP_TOTAL] = 0.0
-            self.state.adapt[ADAPT_OVERLAP_TOTAL_COUNT] = 0.0
+            self.engine.begin_measurement()
         nb = self.cfg.run.batches
         while p.realization < self.n_realizations:
             imp = self._advance(until=self.state.time + p.sample_dt)
@@ -277,7 +265,6 @@ class CaseRun:
         coll = total_collisions(s.counters)
         secs = p.engine_seconds
         c0 = np.array(p.counters_at_measure or [0] * len(s.counters))
-        overlap_n = s.adapt[ADAPT_OVERLAP_TOTAL_COUNT]
         out.update({
             "n_particles": s.n,
             "n_hemispheres": s.n_hemispheres,
@@ -299,9 +286,7 @@ class CaseRun:
             "tc_fraction": p.tc_collisions / max(sphere_collisions(s.counters), 1),
             "time": s.time,
             "dt": float(s.clock[1]),
-            # the event engine never overlaps: its mean overlap is 0, not undefined
-            "mean_overlap": (float(s.adapt[ADAPT_OVERLAP_TOTAL] / overlap_n) if overlap_n
-                             else 0.0 if self.cfg.run.engine == "event" else float("nan")),
+            "mean_overlap": self.engine.stats()["mean_overlap"],
             "elapsed_s": secs,
             "collisions_per_s": coll / secs if secs > 0 else float("nan"),
             "sphere_collisions_per_s": sphere_collisions(s.counters) / secs if secs > 0

@@ -14,16 +14,20 @@ from scipy.spatial import cKDTree
 
 from .config import ConfigError, RunConfig
 
-# indices of State.clock
-CLOCK_TIME, CLOCK_DT, CLOCK_DT_HEMI = 0, 1, 2
-# indices of State.counters (int64)
+from .kernels import layout
+
+# indices of State.clock, State.counters (int64) and State.adapt (the time-step controller's sums,
+# II.A), by the names the API uses; the layout itself is kernels.layout's
+CLOCK_TIME, CLOCK_DT, CLOCK_DT_HEMI = layout.C_TIME, layout.C_DT, layout.C_DT_HEMI
 (COUNT_SPHERE_SPHERE, COUNT_BOTTOM, COUNT_TOP_FLAT, COUNT_HEMISPHERE, COUNT_HEMI_HEMI,
- COUNT_STEPS, COUNT_SLIDING_BOTTOM) = range(7)
-N_COUNTERS = 7
-# indices of State.adapt: running sums of the time-step controller (II.A)
-(ADAPT_OVERLAP_SUM, ADAPT_OVERLAP_COUNT, ADAPT_PARTICLE_COLLISIONS,
- ADAPT_HEMI_OVERLAP_SUM, ADAPT_HEMI_COUNT, ADAPT_OVERLAP_TOTAL, ADAPT_OVERLAP_TOTAL_COUNT) = range(7)
-N_ADAPT = 7
+ COUNT_STEPS, COUNT_SLIDING_BOTTOM) = (layout.K_SS, layout.K_BOTTOM, layout.K_TOP, layout.K_HEMI,
+                                       layout.K_HH, layout.K_STEPS, layout.K_SLIDING)
+N_COUNTERS = layout.N_COUNTERS
+(ADAPT_OVERLAP_SUM, ADAPT_OVERLAP_COUNT, ADAPT_PARTICLE_COLLISIONS, ADAPT_HEMI_OVERLAP_SUM,
+ ADAPT_HEMI_COUNT, ADAPT_OVERLAP_TOTAL, ADAPT_OVERLAP_TOTAL_COUNT) = (
+    layout.A_SUM, layout.A_COUNT, layout.A_PCOLL, layout.A_HSUM, layout.A_HCOUNT, layout.A_TOTAL,
+    layout.A_TOTAL_COUNT)
+N_ADAPT = layout.N_ADAPT
 
 
 @dataclass
@@ -52,7 +56,7 @@ class State:
     hpos: np.ndarray
     hvel: np.ndarray
     box: np.ndarray
-    clock: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    clock: np.ndarray = field(default_factory=lambda: np.zeros(layout.N_CLOCK))
     counters: np.ndarray = field(default_factory=lambda: np.zeros(N_COUNTERS, dtype=np.int64))
     adapt: np.ndarray = field(default_factory=lambda: np.zeros(N_ADAPT))
 

@@ -279,10 +279,10 @@ def test_squeeze_between_hemispheres_loops_without_guard_and_escapes_with_it():
     it escapes downwards after a couple of collisions."""
     cfg, s = _squeezed_sphere(0.0)
     with pytest.raises(InelasticCollapse):
-        EventDriven(cfg, s).advance(until=0.5, max_events=200_000)
+        EventDriven(cfg, s).advance(until=0.5, max_iterations=200_000)
     assert s.time == 0.0
     cfg, s = _squeezed_sphere(1e-5)
     eng = EventDriven(cfg, s)
-    eng.advance(until=0.5, max_events=200_000)
+    eng.advance(until=0.5, max_iterations=200_000)
     assert s.time == 0.5 and s.counters[3] <= 4 and eng.tc_collisions >= 1
     assert s.vel[0, 1] < 0.0 and s.pos[0, 1] < s.box[1] - 1.0

@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 from scipy import special, stats
 
-from granwall.kernels import timestep as kt
+from granwall.kernels import layout as kt
 from granwall.measure.histograms import HALF, ImpactHistogram
 from granwall.protocol import CaseRun
 

@@ -28,8 +28,9 @@ from ..config import RunConfig
 from ..kernels import event_predict as ep
 from ..kernels.calendar import tree_size
 from ..kernels.event_loop import run_events
-from ..kernels.timestep import N_IMPACT_COLS
+from ..kernels.layout import N_IMPACT_COLS, N_MATERIAL
 from ..state import State
+from .base import RENUMBER_ABOVE, EngineBase, material_parameters
 
 #: the guard stops a run when a window of events spans less than this fraction of the first
 #: window's time, i.e. the event rate has grown a thousandfold: inelastic collapse
@@ -41,9 +42,6 @@ OVERLAP_TOLERANCE = 1e-9
 #: shell thickness delta [sigma] of the neighbour lists (`bench_event.py 4000 --shells ...`
 #: measured the cost against it); clipped in narrow boxes so that images stay unique
 SHELL = 0.8
-#: renumber the spheres by cell at each advance above this many (memory locality: without it
-#: the cost per collision grew 3.2x from N = 4,000 to 256,000)
-RENUMBER_ABOVE = 2000
 #: room of each neighbour list and of each cell at start (doubled whenever one fills)
 LIST_ROOM = 48
 CELL_ROOM = 16
@@ -83,10 +81,7 @@ class OverlapError(RuntimeError):
 def event_params(cfg: RunConfig, box: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Float and int parameter arrays of the kernels (``F_*`` and ``I_*`` of event_predict)."""
     FP = np.zeros(ep.N_FP)
-    FP[ep.F_U] = cfg.flow.shear
-    FP[ep.F_G] = cfg.flow.gravity
-    FP[ep.F_EW], FP[ep.F_MUW], FP[ep.F_BW] = cfg.wall.e, cfg.wall.mu, cfg.wall.beta0
-    FP[ep.F_EP], FP[ep.F_MUP], FP[ep.F_BP] = cfg.particle_material()
+    FP[:N_MATERIAL] = material_parameters(cfg)
     Lx, Ly, Lz = (float(b) for b in box)
     shell = shell_width(Lx, Lz)
     nx, ny, nz = (max(1, int(math.floor(L / (1.0 + shell)))) for L in (Lx, Ly, Lz))
@@ -104,7 +99,7 @@ def event_params(cfg: RunConfig, box: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return FP, IP
 
 
-class EventDriven:
+class EventDriven(EngineBase):
     """Exact event-driven dynamics of the Couette cell over a :class:`State`.
 
     The run loop, inside one numba call per ``advance`` (see ``kernels.event_loop``)::
@@ -131,8 +126,7 @@ class EventDriven:
     name = "event"
 
     def __init__(self, cfg: RunConfig, state: State, debug_every: int | None = None):
-        self.cfg = cfg
-        self.state = state
+        super().__init__(cfg, state)
         self.FP, self.IP = event_params(cfg, state.box)
         n, nh = state.n, state.n_hemispheres
         self.IP[ep.I_N], self.IP[ep.I_NH] = n, nh
@@ -158,35 +152,19 @@ class EventDriven:
         self._nb = _zeros((self.P + 1, int(self.IP[ep.I_CAP])), dtype=np.int32)
         self._tree = _zeros((2 * self.P, 2))  # (key, id) per node
         self._jbuf = np.zeros(3)
-        self.stats = np.zeros(ep.N_STATS)
+        self._stats = np.zeros(ep.N_STATS)
         #: statistics of the last advance: events, collisions, crossings, stale, tc_collisions...
         self.last = {}
         self.tc_collisions = 0
         #: how often the lists had to grow, when building them and inside the event loop
         self.grown = {"build": 0, "loop": 0}
 
-    def advance(self, n_impacts: int = 2**62, max_events: int | None = None,
-                until: float = math.inf) -> np.ndarray:
-        """Run until ``n_impacts`` bottom-wall impacts or simulation time ``until`` (where every
-        object is then moved exactly); returns the impact records, (k, 20) float64 (columns
-        ``kernels.timestep.I_*``)."""
-        chunks = []
-        n_impacts = int(n_impacts)
-        while True:
-            got = self._advance_once(n_impacts, max_events, until)
-            chunks.append(got)
-            n_impacts -= len(got)
-            if n_impacts <= 0 or self.state.time >= until or len(got) < self._room \
-                    or max_events is not None:
-                break
-        return chunks[0] if len(chunks) == 1 else np.concatenate(chunks)
-
-    def _advance_once(self, n_impacts, max_events, until) -> np.ndarray:
+    def _advance_once(self, n_impacts, max_iterations, until) -> np.ndarray:
         s = self.state
         self._room = int(max(1, min(n_impacts, 4 * s.n + 1024)))
         buf = np.empty((self._room, N_IMPACT_COLS))
         self.IP[ep.I_TARGET] = self._room
-        self.IP[ep.I_MAXEV] = 2**62 if max_events is None else int(max_events)
+        self.IP[ep.I_MAXEV] = 2**62 if max_iterations is None else int(max_iterations)
         self.FP[ep.F_UNTIL] = until
         if s.n > RENUMBER_ABOVE:
             s.renumber_by_cell(self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
@@ -195,7 +173,7 @@ class EventDriven:
         while True:
             status = run_events(self._pos, self._vel, s.spin, self._hpos, s.hvel, s.clock,
                                 s.counters, self._fo, self._io, self._nb, self._cells, self._ccount,
-                                self._tree, self.FP, self.IP, buf, self.stats, self._jbuf)
+                                self._tree, self.FP, self.IP, buf, self._stats, self._jbuf)
             if status == ep.STATUS_BUILD_FULL:
                 self.grown["build"] += 1
                 self._grow_lists()  # redo the build with larger arrays
@@ -211,7 +189,7 @@ class EventDriven:
         s.pos[:] = self._pos[:s.n, :3]
         s.vel[:] = self._vel[:s.n]
         s.hpos[:] = self._hpos[:s.n_hemispheres, :2]
-        st = self.stats
+        st = self._stats
         last = {
             "events": int(st[ep.S_EVENTS]), "collisions": int(st[ep.S_COLLISIONS]),
             "crossings": int(st[ep.S_CROSSINGS]), "stale": int(st[ep.S_STALE]),
@@ -270,12 +248,8 @@ class EventDriven:
         return ep.build(s.time, self._pos, self._vel, self._hpos, s.hvel, self._fo, self._io,
                         self._nb, self._cells, self._ccount, self._tree, self.FP, self.IP)
 
-    def warm_up(self) -> None:
-        """Compile the kernels (on a copy of the state) so that timings exclude compilation."""
-        saved = self.state
-        self.state = saved.copy()
-        try:
-            self.advance(1, max_events=10)
-        finally:
-            self.state = saved
-            self.tc_collisions = 0
+    def _reset_counts(self) -> None:
+        self.tc_collisions = 0
+
+    def stats(self) -> dict:
+        return {"tc_collisions": int(self.tc_collisions), "mean_overlap": 0.0}

@@ -8,21 +8,20 @@ import numpy as np
 from ..config import RunConfig
 from ..kernels import timestep as kt
 from ..kernels.grid import list_grid
-from ..state import CLOCK_DT, CLOCK_DT_HEMI, State
+from ..kernels.layout import A_TOTAL, A_TOTAL_COUNT, C_DT, C_DT_HEMI, N_IMPACT_COLS, N_MATERIAL
+from ..state import State
+from .base import RENUMBER_ABOVE, EngineBase, material_parameters
 
 
 def engine_params(cfg: RunConfig) -> np.ndarray:
-    """The flat parameter array of the kernels (see ``kernels.timestep.P_*``)."""
+    """The flat parameter array of the kernels: the material block, then the tolerance."""
     p = np.zeros(kt.N_PARAMS)
-    p[kt.P_U] = cfg.flow.shear
-    p[kt.P_GRAVITY] = cfg.flow.gravity
-    p[kt.P_WALL_E], p[kt.P_WALL_MU], p[kt.P_WALL_BETA0] = cfg.wall.e, cfg.wall.mu, cfg.wall.beta0
-    p[kt.P_PART_E], p[kt.P_PART_MU], p[kt.P_PART_BETA0] = cfg.particle_material()
+    p[:N_MATERIAL] = material_parameters(cfg)
     p[kt.P_TOLERANCE] = cfg.run.tolerance
     return p
 
 
-class TimeStepping:
+class TimeStepping(EngineBase):
     """Hopkins & Louge's hard-particle / overlap integrator over a :class:`State`.
 
     The run loop, inside one numba call per ``advance``::
@@ -41,10 +40,10 @@ class TimeStepping:
     """
 
     name = "timestep"
+    warm_up_iterations = 2
 
     def __init__(self, cfg: RunConfig, state: State):
-        self.cfg = cfg
-        self.state = state
+        super().__init__(cfg, state)
         self.params = engine_params(cfg)
         self.hshape = np.array([max(1, int(state.box[0])), max(1, int(state.box[2]))],
                                dtype=np.int64)
@@ -61,37 +60,23 @@ class TimeStepping:
         self._ghead = np.empty(int(np.prod(self._gshape)), dtype=np.int64)
         self._gnxt = np.empty(state.n, dtype=np.int64)
         tol = cfg.run.tolerance
-        if state.clock[CLOCK_DT] <= 0.0:
+        if state.clock[C_DT] <= 0.0:
             # first guess; the controller corrects it within a few adjustments
             fluct = state.vel - state.vel.mean(axis=0)
             v = math.sqrt(max(np.mean(np.sum(fluct**2, axis=1)), 1e-6))
-            state.clock[CLOCK_DT] = tol / max(v, cfg.flow.shear, 0.05)
-        if state.clock[CLOCK_DT_HEMI] <= 0.0:
-            state.clock[CLOCK_DT_HEMI] = tol / 2.0
+            state.clock[C_DT] = tol / max(v, cfg.flow.shear, 0.05)
+        if state.clock[C_DT_HEMI] <= 0.0:
+            state.clock[C_DT_HEMI] = tol / 2.0
 
-    def advance(self, n_impacts: int = 2**62, max_steps: int = 2**62,
-                until: float = math.inf) -> np.ndarray:
-        """Run until ``n_impacts`` bottom-wall impacts or simulation time ``until``.
-
-        Returns the records of the impacts, (k, 20) float64 (columns ``kernels.timestep.I_*``).
-        """
-        chunks = []
-        while True:
-            got = self._advance_once(n_impacts, max_steps, until)
-            chunks.append(got)
-            n_impacts -= len(got)
-            if n_impacts <= 0 or self.state.time >= until or len(got) < self._room:
-                break
-        return chunks[0] if len(chunks) == 1 else np.concatenate(chunks)
-
-    def _advance_once(self, n_impacts, max_steps, until) -> np.ndarray:
+    def _advance_once(self, n_impacts, max_iterations, until) -> np.ndarray:
         s = self.state
+        max_steps = 2**62 if max_iterations is None else int(max_iterations)
         self._room = int(min(n_impacts, 4 * s.n + 1024))
-        buf = np.empty((self._room + s.n + 1, kt.N_IMPACT_COLS))
+        buf = np.empty((self._room + s.n + 1, N_IMPACT_COLS))
         # rebuild the lists at every call, so that a run resumed from a checkpoint taken between
         # two calls repeats the uninterrupted run bit for bit
         self._lists[:] = 0
-        if s.n > 2000:
+        if s.n > RENUMBER_ABOVE:
             self.state.renumber_by_cell(self._gshape)  # memory locality
         k = kt.advance(s.pos, s.vel, s.spin, s.hpos, s.hvel, s.box, self.hshape, self.params,
                        s.clock, s.counters, s.adapt, int(n_impacts), int(max_steps),
@@ -109,11 +94,11 @@ class TimeStepping:
                 "try run.engine = \"event\"")
         return buf[:k]
 
-    def warm_up(self) -> None:
-        """Compile the kernels (on a copy of the state) so that timings exclude compilation."""
-        saved = self.state
-        self.state = saved.copy()
-        try:
-            self.advance(1, max_steps=2)
-        finally:
-            self.state = saved
+    def stats(self) -> dict:
+        a = self.state.adapt
+        n = a[A_TOTAL_COUNT]
+        return {"tc_collisions": 0, "mean_overlap": float(a[A_TOTAL] / n) if n else math.nan}
+
+    def begin_measurement(self) -> None:
+        self.state.adapt[A_TOTAL] = 0.0
+        self.state.adapt[A_TOTAL_COUNT] = 0.0

@@ -16,6 +16,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .layout import I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_Y, I_Z
+
 
 @njit(cache=True)
 def contact_impulse(gx, gy, gz, nx, ny, nz, mstar, e, mu, beta0, out):
@@ -129,6 +131,28 @@ def collide_sphere_fixed(v, w, i, nx, ny, nz, ux, uy, uz, e, mu, beta0, jbuf):
     w[i, 1] -= 5.0 * (nz * jx - nx * jz)
     w[i, 2] -= 5.0 * (nx * jy - ny * jx)
     return slides
+
+
+@njit(cache=True)
+def collide_bottom_wall(pos, vel, spin, i, t, e, mu, beta0, impacts, row, jbuf):
+    """Sphere i hits the fixed bottom wall (n = +y) at time t; its impact record goes to
+    ``impacts[row]`` (columns ``I_*`` of :mod:`.layout`): position, velocity and spin before and
+    after, the impulse J on the sphere and whether it slid. Both engines call this, so the
+    record every observer reads is written in one place. Returns the sliding flag."""
+    impacts[row, I_TIME] = t
+    impacts[row, I_X] = pos[i, 0]
+    impacts[row, I_Y] = pos[i, 1]
+    impacts[row, I_Z] = pos[i, 2]
+    for a in range(3):
+        impacts[row, I_C0X + a] = vel[i, a]
+        impacts[row, I_W0X + a] = spin[i, a]
+    slid = collide_sphere_fixed(vel, spin, i, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, e, mu, beta0, jbuf)
+    for a in range(3):
+        impacts[row, I_C1X + a] = vel[i, a]
+        impacts[row, I_W1X + a] = spin[i, a]
+        impacts[row, I_JX + a] = jbuf[a]
+    impacts[row, I_SLID] = 1.0 if slid else 0.0
+    return slid
 
 
 @njit(cache=True)

@@ -20,10 +20,11 @@ import math
 import numpy as np
 from numba import njit
 
-from .collision import collide_disks, collide_sphere_fixed, collide_sphere_sphere
+from .collision import (collide_bottom_wall, collide_disks, collide_sphere_fixed,
+                        collide_sphere_sphere)
 from .event_predict import (
-    EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_BP, F_BW, F_COLLAPSE, F_EP, F_EW, F_G, F_LX,
-    F_LY, F_LZ, F_MUP, F_MUW, F_OVERLAP_TOL, F_TC, F_U, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
+    EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_COLLAPSE, F_LX,
+    F_LY, F_LZ, F_OVERLAP_TOL, F_TC, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
     I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_TLAST, O_XT, S_COLLISIONS, S_CROSSINGS,
     S_EVENTS, S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_BUILD_FULL,
     STATUS_COLLAPSE, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK,
@@ -31,8 +32,8 @@ from .event_predict import (
     predict, sync)
 from .calendar import tree_root
 from .grid import minimum_image
-from .timestep import (I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_Y, I_Z,
-                       K_BOTTOM, K_HEMI, K_HH, K_SLIDING, K_SS, K_STEPS, K_TOP)
+from .layout import (K_BOTTOM, K_HEMI, K_HH, K_SLIDING, K_SS, K_STEPS, K_TOP, M_G,
+                     M_PART_BETA0, M_PART_E, M_PART_MU, M_U, M_WALL_BETA0, M_WALL_E, M_WALL_MU)
 
 INF = np.inf
 
@@ -61,7 +62,7 @@ def _collided(i, T, fo, io):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
-    hg = 0.5 * FP[F_G]
+    hg = 0.5 * FP[M_G]
     _move_sphere(pos, vel, i, T, hg)
     _move_sphere(pos, vel, j, T, hg)
     dx = minimum_image(pos[i, 0] - pos[j, 0], FP[F_LX])
@@ -72,8 +73,8 @@ def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     vn = (vel[i, 0] - vel[j, 0]) * nx + (vel[i, 1] - vel[j, 1]) * ny + (vel[i, 2] - vel[j, 2]) * nz
     if vn >= 0.0:
         return False
-    e = _restitution(FP[F_EP], T, i, j, fo, FP, stats)
-    collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, e, FP[F_MUP], FP[F_BP], jbuf)
+    e = _restitution(FP[M_PART_E], T, i, j, fo, FP, stats)
+    collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, e, FP[M_PART_MU], FP[M_PART_BETA0], jbuf)
     counters[K_SS] += 1
     _collided(i, T, fo, io)
     _collided(j, T, fo, io)
@@ -82,25 +83,12 @@ def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
-    _move_sphere(pos, vel, i, T, 0.5 * FP[F_G])
+    _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     if vel[i, 1] >= 0.0:
         return False
-    row = int(stats[S_RECORDED])
-    impacts[row, I_TIME] = T
-    impacts[row, I_X] = pos[i, 0]
-    impacts[row, I_Y] = pos[i, 1]
-    impacts[row, I_Z] = pos[i, 2]
-    for a in range(3):
-        impacts[row, I_C0X + a] = vel[i, a]
-        impacts[row, I_W0X + a] = spin[i, a]
-    e = _restitution(FP[F_EW], T, i, -1, fo, FP, stats)
-    slid = collide_sphere_fixed(vel, spin, i, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, e, FP[F_MUW],
-                                FP[F_BW], jbuf)
-    for a in range(3):
-        impacts[row, I_C1X + a] = vel[i, a]
-        impacts[row, I_W1X + a] = spin[i, a]
-        impacts[row, I_JX + a] = jbuf[a]
-    impacts[row, I_SLID] = 1.0 if slid else 0.0
+    e = _restitution(FP[M_WALL_E], T, i, -1, fo, FP, stats)
+    slid = collide_bottom_wall(pos, vel, spin, i, T, e, FP[M_WALL_MU], FP[M_WALL_BETA0], impacts,
+                               int(stats[S_RECORDED]), jbuf)
     stats[S_RECORDED] += 1.0
     counters[K_BOTTOM] += 1
     if slid:
@@ -111,12 +99,12 @@ def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
-    _move_sphere(pos, vel, i, T, 0.5 * FP[F_G])
+    _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     if vel[i, 1] <= 0.0:
         return False
-    e = _restitution(FP[F_EW], T, i, -1, fo, FP, stats)
-    collide_sphere_fixed(vel, spin, i, 0.0, -1.0, 0.0, FP[F_U], 0.0, 0.0, e, FP[F_MUW],
-                         FP[F_BW], jbuf)
+    e = _restitution(FP[M_WALL_E], T, i, -1, fo, FP, stats)
+    collide_sphere_fixed(vel, spin, i, 0.0, -1.0, 0.0, FP[M_U], 0.0, 0.0, e, FP[M_WALL_MU],
+                         FP[M_WALL_BETA0], jbuf)
     counters[K_TOP] += 1
     _collided(i, T, fo, io)
     return True
@@ -125,7 +113,7 @@ def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, stats, jbuf):
     """The hemisphere has infinite mass: its velocity and counter do not change."""
-    _move_sphere(pos, vel, i, T, 0.5 * FP[F_G])
+    _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     _move_hemi(hpos, hvel, h, N, T)
     k = h - N
     dx = minimum_image(pos[i, 0] - hpos[k, 0], FP[F_LX])
@@ -139,7 +127,7 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
     # only represent by ever smaller bounces; at the end they come from turning points inside a
     # round-off overlap (vn ~ 0). Regularise them with the TC model's clock: give the contact an
     # approach speed of at least a_n t_c / 2, so that the bounce lasts at least t_c.
-    a_n = FP[F_G] * nx
+    a_n = FP[M_G] * nx
     vfloor = -0.5 * a_n * FP[F_TC]
     if a_n < 0.0 and vn > -vfloor and vfloor > 0.0:
         dv = -vfloor - vn
@@ -155,11 +143,11 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
     # 2-cycle of 6e4 collisions at one T). Within t_c of the sphere's previous collision, a
     # hemisphere is therefore met smooth as well as elastic; reflections off two converging
     # smooth bodies end, since each one adds to the speed along their opening.
-    e, mu = FP[F_EP], FP[F_MUP]
+    e, mu = FP[M_PART_E], FP[M_PART_MU]
     if T - fo[i, O_TLAST] < FP[F_TC] and (e < 1.0 or mu > 0.0):
         stats[S_TC] += 1.0
         e, mu = 1.0, 0.0
-    collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[F_BP], jbuf)
+    collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[M_PART_BETA0], jbuf)
     counters[K_HEMI] += 1
     _collided(i, T, fo, io)
     return True

@@ -32,13 +32,14 @@ from numba import njit
 from .calendar import tree_init, tree_update
 from .events import hemisphere_time, pair_time_branchless
 from .grid import minimum_image as _mi
+from .layout import M_G, N_MATERIAL
 
 INF = np.inf
 
-# float parameters
-(F_U, F_G, F_EW, F_MUW, F_BW, F_EP, F_MUP, F_BP, F_LX, F_LY, F_LZ, F_WX, F_WY, F_WZ, F_TC,
- F_COLLAPSE, F_OVERLAP_TOL, F_UNTIL, F_SHELL) = range(19)
-N_FP = 19
+# float parameters: the material and flow block of kernels.layout (M_*), then the engine's own
+(F_LX, F_LY, F_LZ, F_WX, F_WY, F_WZ, F_TC, F_COLLAPSE, F_OVERLAP_TOL, F_UNTIL,
+ F_SHELL) = range(N_MATERIAL, N_MATERIAL + 11)
+N_FP = N_MATERIAL + 11
 # integer parameters
 (I_N, I_NH, I_NX, I_NY, I_NZ, I_CAP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW,
  I_CELL_CAP, I_RESUME, I_EPOCH) = range(14)
@@ -92,7 +93,7 @@ def _move_hemi(hpos, hvel, h, N, T):
 def _move(o, T, pos, vel, hpos, hvel, FP, N):
     """Move object o, sphere or hemisphere, to time T."""
     if o < N:
-        _move_sphere(pos, vel, o, T, 0.5 * FP[F_G])
+        _move_sphere(pos, vel, o, T, 0.5 * FP[M_G])
     else:
         _move_hemi(hpos, hvel, o, N, T)
 
@@ -144,7 +145,7 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N):
     a tuple: that helper cost three times the whole loop (measured, numba 0.6x).
     """
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
-    hg = 0.5 * FP[F_G]
+    hg = 0.5 * FP[M_G]
     g2 = 2.0 * hg
     sphere = o < N
     bt, bk, bp = INF, EV_NONE, -1
@@ -187,7 +188,7 @@ def _exit_and_key(o, T, x, y, z, vx, vy, vz, fo, tree, FP, IP):
     """The exit time of object o (at x, y, z with velocity vx, vy, vz at T) from its shell, and
     its key (the earlier of its stored collision and its exit) in the calendar."""
     xt = T + _exit_time(x - fo[o, O_R0X], y - fo[o, O_R0Y], z - fo[o, O_R0Z], vx, vy, vz,
-                        0.5 * FP[F_SHELL], 0.5 * FP[F_G] if o < IP[I_N] else 0.0)
+                        0.5 * FP[F_SHELL], 0.5 * FP[M_G] if o < IP[I_N] else 0.0)
     fo[o, O_XT] = xt
     key = min(fo[o, O_EVT], xt)
     fo[o, O_KEY] = key
@@ -200,7 +201,7 @@ def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     neighbours, and its shell exit; stored in the calendar."""
     N = IP[I_N]
     Ly = FP[F_LY]
-    x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, Ly, 0.5 * FP[F_G])
+    x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, Ly, 0.5 * FP[M_G])
     bt, bk = INF, EV_NONE
     if o < N:
         if vy < 0.0:
@@ -234,7 +235,7 @@ def predict_newcomers(o, T, k, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     holds, for every pair, an event no later than the pair's collision.
     """
     N = IP[I_N]
-    x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, FP[F_LY], 0.5 * FP[F_G])
+    x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, FP[F_LY], 0.5 * FP[M_G])
     nt, nk, np_ = _nearest(o, T, k, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N)
     if nt < fo[o, O_EVT]:
         fo[o, O_EVT] = nt
@@ -470,7 +471,7 @@ def exit_shell(o, T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, 
 def sync(T, pos, vel, hpos, hvel, FP, IP):
     """Move every object to time T and wrap x, z into the periodic cell."""
     N, NH = IP[I_N], IP[I_NH]
-    hg = 0.5 * FP[F_G]
+    hg = 0.5 * FP[M_G]
     for i in range(N):
         _move_sphere(pos, vel, i, T, hg)
         pos[i, 0] = pos[i, 0] % FP[F_LX]
@@ -487,7 +488,7 @@ def max_overlap(T, pos, vel, hpos, hvel, FP, IP):
     positions are recomputed per pair so that the kernel allocates nothing)."""
     N, NH = IP[I_N], IP[I_NH]
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
-    hg = 0.5 * FP[F_G]
+    hg = 0.5 * FP[M_G]
     worst = -INF
     for i in range(N + NH):
         xi, yi, zi, _, _, _ = _state_at(i, T, pos, vel, hpos, hvel, N, Ly, hg)

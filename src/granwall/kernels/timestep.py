@@ -19,18 +19,17 @@ import math
 
 from numba import njit
 
-from .collision import collide_disks, collide_sphere_fixed, collide_sphere_sphere
+from .collision import (collide_bottom_wall, collide_disks, collide_sphere_fixed,
+                        collide_sphere_sphere)
 from .grid import build_cells_2d, build_disk_pair_list, build_pair_list, minimum_image
+from .layout import (A_COUNT, A_HCOUNT, A_HSUM, A_PCOLL, A_SUM, A_TOTAL, A_TOTAL_COUNT, C_DT,
+                     C_DT_HEMI, C_TIME, K_BOTTOM, K_HEMI, K_HH, K_SLIDING, K_SS, K_STEPS, K_TOP, M_G,
+                     M_PART_BETA0, M_PART_E, M_PART_MU, M_U, M_WALL_BETA0, M_WALL_E, M_WALL_MU,
+                     N_MATERIAL)
 
-# layout of the params array
-(P_U, P_GRAVITY, P_WALL_E, P_WALL_MU, P_WALL_BETA0, P_PART_E, P_PART_MU, P_PART_BETA0,
- P_TOLERANCE) = range(9)
-N_PARAMS = 9
-
-# columns of an impact record (bottom wall)
-(I_TIME, I_X, I_Y, I_Z, I_C0X, I_C0Y, I_C0Z, I_W0X, I_W0Y, I_W0Z, I_C1X, I_C1Y, I_C1Z,
- I_W1X, I_W1Y, I_W1Z, I_JX, I_JY, I_JZ, I_SLID) = range(20)
-N_IMPACT_COLS = 20
+# the params array: the material and flow block of kernels.layout, then the tolerance
+P_TOLERANCE = N_MATERIAL
+N_PARAMS = N_MATERIAL + 1
 
 COLLISIONS_PER_ADAPT = 10.0   # collisions per particle between two time-step adjustments (II.A)
 MAX_STEP_CHANGE = 2.0         # bound on one adjustment, so that a noisy mean cannot jolt dt
@@ -39,11 +38,6 @@ MIN_STEP = 1e-10              # a step below this means the integrator has faile
 SKIN = 0.3                    # [sigma] Verlet-list skin: lists hold pairs closer than 1 + SKIN
 # entries of the lists array
 L_PAIRS, L_VALID, L_HEMI_PAIRS, L_HEMI_VALID = 0, 1, 2, 3
-
-# clock / counters / adapt indices, mirrored from granwall.state (kernels import no API modules)
-C_TIME, C_DT, C_DT_HEMI = 0, 1, 2
-K_SS, K_BOTTOM, K_TOP, K_HEMI, K_HH, K_STEPS, K_SLIDING = 0, 1, 2, 3, 4, 5, 6
-A_SUM, A_COUNT, A_PCOLL, A_HSUM, A_HCOUNT, A_TOTAL, A_TOTAL_COUNT = 0, 1, 2, 3, 4, 5, 6
 
 
 @njit(cache=True)
@@ -139,8 +133,8 @@ def _sphere_pair(pos, vel, spin, i, j, box, params, counters, adapt, jbuf, dt):
     # separation one step earlier, to tell a contact made in this step from a lasting one
     px, py, pz = dx - gx * dt, dy - gy * dt, dz - gz * dt
     was_apart = px * px + py * py + pz * pz >= 1.0
-    collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, params[P_PART_E], params[P_PART_MU],
-                          params[P_PART_BETA0], jbuf)
+    collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, params[M_PART_E], params[M_PART_MU],
+                          params[M_PART_BETA0], jbuf)
     counters[K_SS] += 1
     _contact(adapt, 1.0 - d, was_apart, 2.0)
 
@@ -175,7 +169,7 @@ def advance(pos, vel, spin, hpos, hvel, box, hshape, params, clock, counters, ad
     pos, vel, spin : (N, 3) float64, modified in place.
     hpos, hvel : (Nh, 2) float64, modified in place.
     box : (3,) float64; hshape : (2,) int64 grid of the hemispheres for sphere contacts.
-    params : (N_PARAMS,) float64, see the P_* indices.
+    params : (N_PARAMS,) float64: the material block of kernels.layout (M_*), then P_TOLERANCE.
     clock, counters, adapt : the State arrays of the same names, modified in place.
     target_impacts, max_steps : int; the loop also stops after ``max_steps`` steps.
     t_stop : float; the loop stops at the first step ending at or after this time.
@@ -196,10 +190,10 @@ def advance(pos, vel, spin, hpos, hvel, box, hshape, params, clock, counters, ad
     """
     n = pos.shape[0]
     Lx, Ly, Lz = box[0], box[1], box[2]
-    U = params[P_U]
-    g = params[P_GRAVITY]
-    ew, muw, bw = params[P_WALL_E], params[P_WALL_MU], params[P_WALL_BETA0]
-    ep, mup, bp = params[P_PART_E], params[P_PART_MU], params[P_PART_BETA0]
+    U = params[M_U]
+    g = params[M_G]
+    ew, muw, bw = params[M_WALL_E], params[M_WALL_MU], params[M_WALL_BETA0]
+    ep, mup, bp = params[M_PART_E], params[M_PART_MU], params[M_PART_BETA0]
     tol = params[P_TOLERANCE]
     hnx, hnz = hshape[0], hshape[1]
     nh = hpos.shape[0]
@@ -262,23 +256,9 @@ def advance(pos, vel, spin, hpos, hvel, box, hshape, params, clock, counters, ad
             y = pos[i, 1]
             vel0y = vel[i, 1]
             if y < 0.5 and vel[i, 1] < 0.0:
-                row = recorded
-                if row < impacts.shape[0]:
-                    impacts[row, I_TIME] = t_now
-                    impacts[row, I_X] = pos[i, 0]
-                    impacts[row, I_Y] = y
-                    impacts[row, I_Z] = pos[i, 2]
-                    for a in range(3):
-                        impacts[row, I_C0X + a] = vel[i, a]
-                        impacts[row, I_W0X + a] = spin[i, a]
-                slid = collide_sphere_fixed(vel, spin, i, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0,
-                                            ew, muw, bw, jbuf)
-                if row < impacts.shape[0]:
-                    for a in range(3):
-                        impacts[row, I_C1X + a] = vel[i, a]
-                        impacts[row, I_W1X + a] = spin[i, a]
-                        impacts[row, I_JX + a] = jbuf[a]
-                    impacts[row, I_SLID] = 1.0 if slid else 0.0
+                # (the loop keeps N + 1 rows free: a step records at most one impact a sphere)
+                slid = collide_bottom_wall(pos, vel, spin, i, t_now, ew, muw, bw, impacts,
+                                           recorded, jbuf)
                 recorded += 1
                 counters[K_BOTTOM] += 1
                 if slid:

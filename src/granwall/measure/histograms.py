@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
 from .segments import wall_strip_moments
 
 HALF = 20          # bins -20 .. 20 in each direction
@@ -48,8 +48,8 @@ N_BINS = 2 * HALF + 1
 BIN_FRACTION = 0.1  # lambda_a = s_a / 10
 
 # columns kept per impact: c before, omega before, c after, omega after
-_COLS = np.r_[kt.I_C0X:kt.I_C0X + 3, kt.I_W0X:kt.I_W0X + 3, kt.I_C1X:kt.I_C1X + 3,
-              kt.I_W1X:kt.I_W1X + 3]
+_COLS = np.r_[layout.I_C0X:layout.I_C0X + 3, layout.I_W0X:layout.I_W0X + 3, layout.I_C1X:layout.I_C1X + 3,
+              layout.I_W1X:layout.I_W1X + 3]
 # first-strip accumulators: sum w, sum w c (3), sum w |c|^2, sum w omega (3), sum w |omega|^2
 (W_W, W_C, W_C2, W_O, W_O2) = (0, slice(1, 4), 4, slice(5, 8), 8)
 N_W = 9

@@ -40,7 +40,7 @@ import math
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
 from ..kernels.strips import accumulate_strips
 from . import nearwall
 from .segments import SPHERE_VOLUME
@@ -305,7 +305,7 @@ class StripProfiles:
         self._t_last = float(time)
         if len(impacts):
             s[S_IMPACTS] += len(impacts)
-            s[S_JY] += impacts[:, kt.I_JY].sum()
+            s[S_JY] += impacts[:, layout.I_JY].sum()
         self._cache = None
 
     def sample(self, state) -> None:

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
 from .segments import wall_strip_moments
 
 # accumulator layout, one row per batch
@@ -28,10 +28,10 @@ STAT_KEYS = ("r", "S_over_N", "Q_over_N_sqrt3T", "N", "S", "D", "Q", "T", "tau",
 
 def impact_energy_change(impacts: np.ndarray) -> np.ndarray:
     """Change of translational + rotational energy in each impact, (k,) [m T0] (Eq. 18)."""
-    c0 = impacts[:, kt.I_C0X:kt.I_C0X + 3]
-    c1 = impacts[:, kt.I_C1X:kt.I_C1X + 3]
-    w0 = impacts[:, kt.I_W0X:kt.I_W0X + 3]
-    w1 = impacts[:, kt.I_W1X:kt.I_W1X + 3]
+    c0 = impacts[:, layout.I_C0X:layout.I_C0X + 3]
+    c1 = impacts[:, layout.I_C1X:layout.I_C1X + 3]
+    w0 = impacts[:, layout.I_W0X:layout.I_W0X + 3]
+    w1 = impacts[:, layout.I_W1X:layout.I_W1X + 3]
     return (0.5 * np.sum(c1**2 - c0**2, axis=1) + 0.05 * np.sum(w1**2 - w0**2, axis=1))
 
 
@@ -76,14 +76,14 @@ class WallFluxes:
         if len(impacts) == 0:
             return
         a[A_IMPACTS] += len(impacts)
-        a[A_SLIDING] += impacts[:, kt.I_SLID].sum()
-        a[A_JX] += impacts[:, kt.I_JX].sum()
-        a[A_JY] += impacts[:, kt.I_JY].sum()
-        a[A_JZ] += impacts[:, kt.I_JZ].sum()
+        a[A_SLIDING] += impacts[:, layout.I_SLID].sum()
+        a[A_JX] += impacts[:, layout.I_JX].sum()
+        a[A_JY] += impacts[:, layout.I_JY].sum()
+        a[A_JZ] += impacts[:, layout.I_JZ].sum()
         de = impact_energy_change(impacts)
         a[A_DISSIPATION] -= de.sum()
-        c0 = impacts[:, kt.I_C0X:kt.I_C0X + 3]
-        c1 = impacts[:, kt.I_C1X:kt.I_C1X + 3]
+        c0 = impacts[:, layout.I_C0X:layout.I_C0X + 3]
+        c1 = impacts[:, layout.I_C1X:layout.I_C1X + 3]
         a[A_DISS_TRANS] -= 0.5 * np.sum(c1**2 - c0**2)
 
     def sample(self, state) -> None:

@@ -1,0 +1,117 @@
+"""What every engine is to the protocol: one interface, the shared outer loop, one parameter block.
+
+An engine advances a :class:`granwall.state.State` in place and returns the bottom-wall impact
+records (columns ``I_*`` of :mod:`granwall.kernels.layout`) of what it ran. Its limits have one
+meaning in every engine:
+
+- ``n_impacts``: stop once this many bottom-wall impacts are recorded (the paper's clock);
+- ``until``: stop at this simulated time (the event engine moves every object exactly there; the
+  overlap integrator stops at the first step that ends at or after it);
+- ``max_iterations``: stop after this many iterations of the engine's own loop, an event of the
+  event engine or a time step of the overlap integrator (for tests and warm-up; one call).
+
+Engines register in :data:`granwall.engines.ENGINES` by their ``run.engine`` name.
+"""
+from __future__ import annotations
+
+import math
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from ..config import RunConfig
+from ..kernels.layout import (M_G, M_PART_BETA0, M_PART_E, M_PART_MU, M_U, M_WALL_BETA0,
+                              M_WALL_E, M_WALL_MU, N_MATERIAL)
+from ..state import State
+
+#: renumber the spheres by cell at each advance above this many (memory locality: without it the
+#: cost per collision grew 3.2x from N = 4,000 to 256,000 in the event engine)
+RENUMBER_ABOVE = 2000
+
+
+def material_parameters(cfg: RunConfig) -> np.ndarray:
+    """The material and flow block (``M_*`` of kernels.layout) that heads every engine's float
+    parameters: U/sqrt(T0), gravity, the wall's (e, mu, beta0), the spheres' (e^p, mu^p, beta0^p)."""
+    block = np.zeros(N_MATERIAL)
+    block[M_U] = cfg.flow.shear
+    block[M_G] = cfg.flow.gravity
+    block[M_WALL_E], block[M_WALL_MU], block[M_WALL_BETA0] = (cfg.wall.e, cfg.wall.mu,
+                                                              cfg.wall.beta0)
+    block[M_PART_E], block[M_PART_MU], block[M_PART_BETA0] = cfg.particle_material()
+    return block
+
+
+@runtime_checkable
+class Engine(Protocol):
+    """The interface the protocol drives (see the module docstring for the limits)."""
+
+    name: str
+    state: State
+
+    def advance(self, n_impacts: int = 2**62, until: float = math.inf,
+                max_iterations: int | None = None) -> np.ndarray: ...
+
+    def warm_up(self) -> None: ...
+
+    def stats(self) -> dict: ...
+
+    def begin_measurement(self) -> None: ...
+
+
+class EngineBase:
+    """The outer loop shared by the engines: chunks of at most ``_room`` impacts, concatenated.
+
+    A subclass sets ``name`` and ``warm_up_iterations`` and implements
+    ``_advance_once(n_impacts, max_iterations, until) -> records``, which also sets ``_room``
+    (a chunk that returns fewer records than ``_room`` ended on a limit, not on the buffer).
+    """
+
+    name = "base"
+    #: iterations of the warm-up call (enough to compile every kernel on the path)
+    warm_up_iterations = 10
+
+    def __init__(self, cfg: RunConfig, state: State):
+        self.cfg = cfg
+        self.state = state
+        self._room = 0
+
+    def advance(self, n_impacts: int = 2**62, until: float = math.inf,
+                max_iterations: int | None = None) -> np.ndarray:
+        """Run to ``n_impacts`` bottom-wall impacts or simulated time ``until`` (or, when given,
+        ``max_iterations`` iterations of one chunk); returns the impact records, (k, 20)."""
+        chunks = []
+        n_impacts = int(n_impacts)
+        while True:
+            got = self._advance_once(n_impacts, max_iterations, until)
+            chunks.append(got)
+            n_impacts -= len(got)
+            if n_impacts <= 0 or self.state.time >= until or len(got) < self._room \
+                    or max_iterations is not None:
+                break
+        return chunks[0] if len(chunks) == 1 else np.concatenate(chunks)
+
+    def _advance_once(self, n_impacts: int, max_iterations, until: float) -> np.ndarray:
+        raise NotImplementedError
+
+    def warm_up(self) -> None:
+        """Compile the kernels (on a copy of the state) so that timings exclude compilation;
+        the engine's statistics are those of a fresh engine afterwards."""
+        saved = self.state
+        self.state = saved.copy()
+        try:
+            self.advance(1, max_iterations=self.warm_up_iterations)
+        finally:
+            self.state = saved
+            self._reset_counts()
+
+    def _reset_counts(self) -> None:
+        """Forget the statistics of the warm-up (nothing by default)."""
+
+    def stats(self) -> dict:
+        """Engine diagnostics: ``tc_collisions`` (collisions the event engine's TC model made
+        elastic since the engine was made; cumulative) and ``mean_overlap`` (mean overlap per
+        contact [sigma] since :meth:`begin_measurement`; 0 for an exact engine)."""
+        return {"tc_collisions": 0, "mean_overlap": 0.0}
+
+    def begin_measurement(self) -> None:
+        """The measured phase starts: restart the statistics that describe it."""
