@@ -3,9 +3,10 @@ import numpy as np
 import pytest
 
 from granwall import config
+from granwall.measure import Observer
 
 
-class ContactDensity:
+class ContactDensity(Observer):
     """A test observer: histogram of sphere-centre heights just above the bottom wall."""
 
     name = "contact_density"

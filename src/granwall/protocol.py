@@ -15,7 +15,7 @@ import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Optional
 
 import numpy as np
 
@@ -23,9 +23,7 @@ from . import __version__
 from . import config as config_mod
 from .config import RunConfig
 from .io import read_npz, write_json, write_npz
-from .measure.histograms import ImpactHistogram
-from .measure.profiles import StripProfiles
-from .measure.wall import WallFluxes
+from .measure import observers_for
 from .engines import make_engine
 from .state import (COUNT_BOTTOM, COUNT_HEMI_HEMI, COUNT_HEMISPHERE, COUNT_SLIDING_BOTTOM,
                     COUNT_SPHERE_SPHERE, COUNT_STEPS, COUNT_TOP_FLAT, State, initial_state)
@@ -35,21 +33,10 @@ CHECKPOINT_FILE = "state.npz"
 
 
 def default_observers(cfg: RunConfig) -> list:
-    """The observers of a run: wall fluxes and strip profiles (II.E), impact histograms (IV.B;
-    none when ``measure.histogram_impacts`` is 0), plus any registered in ``OBSERVER_FACTORIES``."""
-    c = cfg.cell
-    obs = [WallFluxes(c.Lx * c.Lz, cfg.run.batches, cfg.measure.strip_width,
-                      (cfg.wall.e, cfg.wall.mu, cfg.wall.beta0)),
-           StripProfiles.from_config(cfg)]
-    if cfg.measure.histogram_impacts > 0:
-        obs.append(ImpactHistogram.from_config(cfg))
-    for factory in OBSERVER_FACTORIES:
-        obs.append(factory(cfg))
-    return obs
-
-
-#: callables cfg -> observer, appended to every run (profiles and histograms register here)
-OBSERVER_FACTORIES: list[Callable] = []
+    """The observers of a run: those of every factory registered with
+    :func:`granwall.measure.register_observer` (wall fluxes, strip profiles and, unless
+    ``measure.histogram_impacts`` is 0, impact histograms, then any a user added)."""
+    return observers_for(cfg)
 
 
 @dataclass
@@ -194,9 +181,7 @@ class CaseRun:
         if self.out is not None:
             write_json(self.out / SUMMARY_FILE, summary)
             for obs in self.observers:
-                writer = getattr(obs, "write", None)
-                if writer is not None:
-                    writer(self.out, self.cfg)
+                obs.write(self.out)
         return summary
 
     def _advance(self, n_impacts: int = 2**62, until: float = float("inf")) -> np.ndarray:
@@ -261,7 +246,7 @@ class CaseRun:
         p = self.progress
         out: dict = {}
         for obs in self.observers:
-            out.update(obs.summary() if hasattr(obs, "summary") else obs.result())
+            out.update(obs.summary())
         coll = total_collisions(s.counters)
         secs = p.engine_seconds
         c0 = np.array(p.counters_at_measure or [0] * len(s.counters))

@@ -108,26 +108,22 @@ def test_mass_integrates_at_every_realization_of_a_real_run():
     """A short default run of the overlap integrator (II.A): every realization holds the solid
     volume exactly, although spheres penetrate the bottom wall in some of them."""
     from granwall import config
+    from granwall.measure import Observer
     from granwall.protocol import CaseRun
 
     cfg = config.load(overrides=["run.engine=timestep", "run.settle=5", "run.measure=5",
                                  "measure.sample_interval=0.05"])
 
-    class Check:
+    class Check(Observer):
+        """Only samples: every other hook is the base class's no-op."""
+
         name = "check"
-        batch = 0
 
         def __init__(self):
             self.edges = strip_edges(cfg.cell.Ly, cfg.measure.strip_width)
             self.samples = 0
             self.penetrating = 0
             self.worst = 0.0
-
-        def start(self, t): pass
-        def record(self, impacts, t): pass
-        def next_batch(self): self.batch += 1
-        def state_dict(self): return {}
-        def result(self): return {}
 
         def sample(self, state):
             m = np.zeros((len(self.edges) - 1, 19))

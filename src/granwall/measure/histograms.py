@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from ..kernels import layout
+from .base import Observer
 from .segments import wall_strip_moments
 
 HALF = 20          # bins -20 .. 20 in each direction
@@ -77,7 +78,7 @@ def bin_pooled(before: np.ndarray, after: np.ndarray):
     return out[0], out[1], centre, lam
 
 
-class ImpactHistogram:
+class ImpactHistogram(Observer):
     """Histograms of the velocities and spins of the spheres hitting the bottom wall (IV.B).
 
     Parameters

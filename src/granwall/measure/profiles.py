@@ -43,6 +43,7 @@ import numpy as np
 from ..kernels import layout
 from ..kernels.strips import accumulate_strips
 from . import nearwall
+from .base import Observer
 from .segments import SPHERE_VOLUME
 
 COMPONENTS = ("x", "y", "z")
@@ -241,7 +242,7 @@ def jackknife(fn, batches: tuple) -> tuple[dict, dict]:
 
 
 # ---- the observer --------------------------------------------------------------------------
-class StripProfiles:
+class StripProfiles(Observer):
     """Mass- and center-averaged strip profiles (II.E; Figs. 25, 26, 31) and near-wall values.
 
     Parameters

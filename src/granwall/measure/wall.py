@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ..kernels import layout
+from .base import Observer
 from .segments import wall_strip_moments
 
 # accumulator layout, one row per batch
@@ -35,7 +36,7 @@ def impact_energy_change(impacts: np.ndarray) -> np.ndarray:
     return (0.5 * np.sum(c1**2 - c0**2, axis=1) + 0.05 * np.sum(w1**2 - w0**2, axis=1))
 
 
-class WallFluxes:
+class WallFluxes(Observer):
     """Bottom-wall statistics per unit area and time, Eqs. (12)-(18), (24), (45).
 
     Parameters
@@ -60,6 +61,12 @@ class WallFluxes:
         self.acc = np.zeros((int(n_batches), N_ACC))
         self.batch = 0
         self._t_last: float | None = None
+
+    @classmethod
+    def from_config(cls, cfg) -> "WallFluxes":
+        c = cfg.cell
+        return cls(c.Lx * c.Lz, cfg.run.batches, cfg.measure.strip_width,
+                   (cfg.wall.e, cfg.wall.mu, cfg.wall.beta0))
 
     # ---- feeding ----------------------------------------------------------------------
     def start(self, time: float) -> None:
@@ -159,6 +166,9 @@ class WallFluxes:
         out["n_batches"] = nb
         out["D_translational"] = float(total[A_DISS_TRANS] / (self.area * total[A_TIME]))
         return {k: float(v) if not isinstance(v, int) else v for k, v in out.items()}
+
+    def summary(self) -> dict:
+        return self.result()
 
     # ---- checkpoints ------------------------------------------------------------------
     def state_dict(self) -> dict[str, np.ndarray]:
