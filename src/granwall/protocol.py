@@ -245,8 +245,11 @@ class CaseRun:
         s = self.state
         p = self.progress
         out: dict = {}
+        replicas: dict = {}
         for obs in self.observers:
-            out.update(obs.summary())
+            part = dict(obs.summary())
+            replicas.update(part.pop("jackknife", {}))
+            out.update(part)
         coll = total_collisions(s.counters)
         secs = p.engine_seconds
         c0 = np.array(p.counters_at_measure or [0] * len(s.counters))
@@ -280,6 +283,10 @@ class CaseRun:
             "seed": self.cfg.run.seed,
             "version": __version__,
             "config": self.cfg.to_dict(),
+            # for every key with an _err twin, its B leave-one-batch-out estimates (the same
+            # batches for every observer): the jackknife error of any function f of several
+            # keys is sqrt((B-1)/B sum_b (f_b - mean f)^2) over f_b = f(key_b, ...)
+            "jackknife": {"n_batches": len(next(iter(replicas.values()), [])), **replicas},
         })
         return out
 

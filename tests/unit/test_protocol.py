@@ -90,3 +90,24 @@ def test_zero_length_measure_is_rejected_and_zero_settle_allowed():
                                  "measure.sample_interval=0.25"])
     s = CaseRun(cfg).run(progress_bar=False)
     assert math.isfinite(s["N"])
+
+
+def test_jackknife_replicates_reproduce_every_error(short_run):
+    """summary.json's "jackknife" holds, for every key with an _err twin, the B leave-one-batch-
+    out estimates, and the jackknife formula over them gives that _err exactly (so a derived
+    quantity of several keys, e.g. S/N from S and N, gets its error the same way)."""
+    cfg, out, _ = short_run
+    s = read_json(out / "summary.json")
+    jk = s["jackknife"]
+    B = jk["n_batches"]
+    assert B == cfg.run.batches
+    with_err = [k for k in s if k + "_err" in s]
+    assert set(with_err) == set(jk) - {"n_batches"}
+    for k in with_err:
+        th = np.array(jk[k], dtype=float)
+        assert th.shape == (B,)
+        err = math.sqrt((B - 1) / B * np.sum((th - th.mean()) ** 2))
+        assert err == pytest.approx(s[k + "_err"], rel=1e-9, abs=1e-300), k
+    # a derived quantity: S/N from the replicates of S and N equals the observer's own S_over_N
+    ratio = np.array(jk["S"]) / np.array(jk["N"])
+    assert np.allclose(ratio, jk["S_over_N"], rtol=1e-12)

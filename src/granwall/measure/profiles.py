@@ -219,26 +219,28 @@ def profile_statistics(acc: np.ndarray, realizations: float, strip_volume: np.nd
     }
 
 
-def jackknife(fn, batches: tuple) -> tuple[dict, dict]:
+def jackknife(fn, batches: tuple, replicates: bool = False):
     """Value and jackknife standard error of every entry of ``fn(*sums)``.
 
     ``batches`` is a tuple of arrays whose first axis runs over batches; ``fn`` receives their
     sums over batches and returns a dict of floats or arrays. The error of an entry is
-    sqrt((B - 1)/B sum_b (theta_(b) - mean)^2) over the B leave-one-batch-out estimates.
+    sqrt((B - 1)/B sum_b (theta_(b) - mean)^2) over the B leave-one-batch-out estimates
+    theta_(b). Returns ``(value, err)``, or ``(value, err, thetas)`` with the B dicts theta_(b)
+    when ``replicates`` is true (none when B < 2).
     """
     totals = tuple(b.sum(axis=0) for b in batches)
     value = fn(*totals)
     nb = batches[0].shape[0]
     if nb < 2:
-        return value, {k: np.full_like(np.asarray(v, dtype=float), np.nan)
-                       for k, v in value.items()}
+        err = {k: np.full_like(np.asarray(v, dtype=float), np.nan) for k, v in value.items()}
+        return (value, err, []) if replicates else (value, err)
     jack = [fn(*(t - b[i] for t, b in zip(totals, batches))) for i in range(nb)]
     err = {}
     for k in value:
         stack = np.array([np.asarray(j[k], dtype=float) for j in jack])
         with np.errstate(invalid="ignore"):
             err[k] = np.sqrt((nb - 1) / nb * np.sum((stack - stack.mean(axis=0)) ** 2, axis=0))
-    return value, err
+    return (value, err, jack) if replicates else (value, err)
 
 
 # ---- the observer --------------------------------------------------------------------------
@@ -360,21 +362,23 @@ class StripProfiles(Observer):
             mass, center, scalars = self._used()
             if len(scalars) == 0:
                 raise RuntimeError("StripProfiles: no realization was sampled")
-            self._cache = jackknife(self._statistics, (mass, center, scalars))
+            self._cache = jackknife(self._statistics, (mass, center, scalars), replicates=True)
         return self._cache
 
     def summary(self) -> dict:
         """Near-wall values with jackknife errors (see :mod:`granwall.measure.nearwall`)."""
-        value, err = self._compute()
-        out = {}
+        value, err, thetas = self._compute()
+        out, replicas = {}, {}
         for k in nearwall.SUMMARY_KEYS:
             out[k] = float(value["near_" + k])
             if k not in nearwall.NO_ERROR_KEYS:
                 out[k + "_err"] = float(err["near_" + k])
+                replicas[k] = [float(t["near_" + k]) for t in thetas]
         out["strip_width"] = self.strip_width
         out["contact_strip_lower"] = float(self.edges[self.contact_strip])
         out["contact_strip_upper"] = float(self.edges[self.contact_strip + 1])
         out["profile_realizations"] = int(self._used()[2][:, S_REALIZATIONS].sum())
+        out["jackknife"] = replicas  # leave-one-batch-out estimates (see protocol's summary)
         return out
 
     def result(self):
@@ -383,7 +387,7 @@ class StripProfiles(Observer):
 
         from .. import __version__
 
-        value, err = self._compute()
+        value, err, _ = self._compute()
         _, _, scalars = self._used()
         coords = {
             "y": ("y", self.y, {"units": "sigma", "long_name": "strip centre, distance from the "

@@ -157,6 +157,7 @@ class WallFluxes(Observer):
             mean = jack.mean(axis=0)
             err = np.sqrt((nb - 1) / nb * np.sum((jack - mean) ** 2, axis=0))
         else:
+            jack = np.zeros((0, len(STAT_KEYS)))
             err = np.full(len(STAT_KEYS), math.nan)
         for k, v in zip(STAT_KEYS, err):
             out[k + "_err"] = float(v)
@@ -165,7 +166,10 @@ class WallFluxes(Observer):
         out["measured_time"] = float(total[A_TIME])
         out["n_batches"] = nb
         out["D_translational"] = float(total[A_DISS_TRANS] / (self.area * total[A_TIME]))
-        return {k: float(v) if not isinstance(v, int) else v for k, v in out.items()}
+        out = {k: float(v) if not isinstance(v, int) else v for k, v in out.items()}
+        # the B leave-one-batch-out estimates behind each _err, for errors of derived quantities
+        out["jackknife"] = {k: [float(v) for v in jack[:, j]] for j, k in enumerate(STAT_KEYS)}
+        return out
 
     def summary(self) -> dict:
         return self.result()
