@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
+from .base import Observer
 from .segments import wall_strip_moments
 
 # accumulator layout, one row per batch
@@ -28,14 +29,14 @@ STAT_KEYS = ("r", "S_over_N", "Q_over_N_sqrt3T", "N", "S", "D", "Q", "T", "tau",
 
 def impact_energy_change(impacts: np.ndarray) -> np.ndarray:
     """Change of translational + rotational energy in each impact, (k,) [m T0] (Eq. 18)."""
-    c0 = impacts[:, kt.I_C0X:kt.I_C0X + 3]
-    c1 = impacts[:, kt.I_C1X:kt.I_C1X + 3]
-    w0 = impacts[:, kt.I_W0X:kt.I_W0X + 3]
-    w1 = impacts[:, kt.I_W1X:kt.I_W1X + 3]
+    c0 = impacts[:, layout.I_C0X:layout.I_C0X + 3]
+    c1 = impacts[:, layout.I_C1X:layout.I_C1X + 3]
+    w0 = impacts[:, layout.I_W0X:layout.I_W0X + 3]
+    w1 = impacts[:, layout.I_W1X:layout.I_W1X + 3]
     return (0.5 * np.sum(c1**2 - c0**2, axis=1) + 0.05 * np.sum(w1**2 - w0**2, axis=1))
 
 
-class WallFluxes:
+class WallFluxes(Observer):
     """Bottom-wall statistics per unit area and time, Eqs. (12)-(18), (24), (45).
 
     Parameters
@@ -61,6 +62,12 @@ class WallFluxes:
         self.batch = 0
         self._t_last: float | None = None
 
+    @classmethod
+    def from_config(cls, cfg) -> "WallFluxes":
+        c = cfg.cell
+        return cls(c.Lx * c.Lz, cfg.run.batches, cfg.measure.strip_width,
+                   (cfg.wall.e, cfg.wall.mu, cfg.wall.beta0))
+
     # ---- feeding ----------------------------------------------------------------------
     def start(self, time: float) -> None:
         """Mark the start of the measured period (simulation time)."""
@@ -76,14 +83,14 @@ class WallFluxes:
         if len(impacts) == 0:
             return
         a[A_IMPACTS] += len(impacts)
-        a[A_SLIDING] += impacts[:, kt.I_SLID].sum()
-        a[A_JX] += impacts[:, kt.I_JX].sum()
-        a[A_JY] += impacts[:, kt.I_JY].sum()
-        a[A_JZ] += impacts[:, kt.I_JZ].sum()
+        a[A_SLIDING] += impacts[:, layout.I_SLID].sum()
+        a[A_JX] += impacts[:, layout.I_JX].sum()
+        a[A_JY] += impacts[:, layout.I_JY].sum()
+        a[A_JZ] += impacts[:, layout.I_JZ].sum()
         de = impact_energy_change(impacts)
         a[A_DISSIPATION] -= de.sum()
-        c0 = impacts[:, kt.I_C0X:kt.I_C0X + 3]
-        c1 = impacts[:, kt.I_C1X:kt.I_C1X + 3]
+        c0 = impacts[:, layout.I_C0X:layout.I_C0X + 3]
+        c1 = impacts[:, layout.I_C1X:layout.I_C1X + 3]
         a[A_DISS_TRANS] -= 0.5 * np.sum(c1**2 - c0**2)
 
     def sample(self, state) -> None:
@@ -150,6 +157,7 @@ class WallFluxes:
             mean = jack.mean(axis=0)
             err = np.sqrt((nb - 1) / nb * np.sum((jack - mean) ** 2, axis=0))
         else:
+            jack = np.zeros((0, len(STAT_KEYS)))
             err = np.full(len(STAT_KEYS), math.nan)
         for k, v in zip(STAT_KEYS, err):
             out[k + "_err"] = float(v)
@@ -158,7 +166,13 @@ class WallFluxes:
         out["measured_time"] = float(total[A_TIME])
         out["n_batches"] = nb
         out["D_translational"] = float(total[A_DISS_TRANS] / (self.area * total[A_TIME]))
-        return {k: float(v) if not isinstance(v, int) else v for k, v in out.items()}
+        out = {k: float(v) if not isinstance(v, int) else v for k, v in out.items()}
+        # the B leave-one-batch-out estimates behind each _err, for errors of derived quantities
+        out["jackknife"] = {k: [float(v) for v in jack[:, j]] for j, k in enumerate(STAT_KEYS)}
+        return out
+
+    def summary(self) -> dict:
+        return self.result()
 
     # ---- checkpoints ------------------------------------------------------------------
     def state_dict(self) -> dict[str, np.ndarray]:
