@@ -11,20 +11,22 @@ before=$(git status --porcelain --untracked-files=all 2>/dev/null || true)
 trap 'rm -rf "$tmp"' EXIT
 
 step() { echo "+ $*"; }
+# pip's notes on this machine's unused package folders are noise here
+quiet() { "$@" 2>&1 | { grep -v '^WARNING: Location' || true; }; }
 
 step "$py -m venv $tmp/venv"
 "$py" -m venv "$tmp/venv"
 bin=$tmp/venv/bin
-"$bin/python" -m pip install -q --upgrade pip build >/dev/null
+quiet "$bin/python" -m pip install -q --upgrade pip build
 step "python -m build --wheel --outdir $tmp/dist $repo"
-"$bin/python" -m build -q --wheel --outdir "$tmp/dist" "$repo" >/dev/null
+quiet "$bin/python" -m build --wheel --outdir "$tmp/dist" "$repo"
 wheel=$(ls "$tmp"/dist/granwall-*.whl)
 echo "  built $(basename "$wheel")"
 ncamp=$("$bin/python" -m zipfile -l "$wheel" | grep -c 'granwall/campaigns/.*\.toml' || true)
 echo "  campaign files in the wheel: $ncamp"
 [ "$ncamp" -ge 30 ] || { echo "FAIL: the wheel lacks the campaign files"; exit 1; }
 step "pip install $(basename "$wheel")   (not editable)"
-"$bin/python" -m pip install -q "$wheel"
+quiet "$bin/python" -m pip install -q "$wheel"
 
 work=$tmp/empty
 mkdir "$work"

@@ -44,8 +44,8 @@ nb_execution_timeout = 300
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_merge_streams = True
+nb_render_markdown_format = "myst"    # Markdown output of a cell (the tables of the outputs page)
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-os.environ.setdefault("MPLBACKEND", "Agg")
 
 # ---- API reference
 autodoc_default_options = {"members": True, "show-inheritance": False}
