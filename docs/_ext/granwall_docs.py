@@ -155,10 +155,12 @@ def gallery() -> str:
         else:
             lines += [f"**Campaign.** none: a sketch drawn from the default config "
                       f"(`granwall figure {n}`).", ""]
+        if not spec.campaigns:
+            continue
         dep = departures.get(f"fig{n:02d}")
-        text = dep["text"] if dep else ("not recorded here: `granwall report` computes it, "
-                                        "with the deviation of every point in units of its "
-                                        "error")
+        text = " ".join(dep["text"].split()) if dep else (
+            "not recorded here yet: `granwall report` computes the deviation of every point "
+            "from the theory and fits the caption names, in units of its error")
         lines += [f"**Measured departure.** {text}", ""]
     return "\n".join(lines)
 
