@@ -11,15 +11,19 @@ before=$(git status --porcelain --untracked-files=all 2>/dev/null || true)
 trap 'rm -rf "$tmp"' EXIT
 
 step() { echo "+ $*"; }
-# pip's notes on this machine's unused package folders are noise here
-quiet() { "$@" 2>&1 | { grep -v '^WARNING: Location' || true; }; }
+# install and build chatter goes to a log, shown only when the step fails
+quiet() { "$@" >"$tmp/log" 2>&1 || { cat "$tmp/log"; return 1; }; }
 
 step "$py -m venv $tmp/venv"
 "$py" -m venv "$tmp/venv"
 bin=$tmp/venv/bin
 quiet "$bin/python" -m pip install -q --upgrade pip build
-step "python -m build --wheel --outdir $tmp/dist $repo"
-quiet "$bin/python" -m build --wheel --outdir "$tmp/dist" "$repo"
+# build from a copy of what a clone would hold (tracked and unignored files), so that the
+# build's own folders (build/, *.egg-info) never land in the repository
+mkdir "$tmp/src"
+git ls-files -z --cached --others --exclude-standard | tar --null -T - -cf - | tar -xf - -C "$tmp/src"
+step "python -m build --wheel --outdir $tmp/dist <copy of $repo>"
+quiet "$bin/python" -m build --wheel --outdir "$tmp/dist" "$tmp/src"
 wheel=$(ls "$tmp"/dist/granwall-*.whl)
 echo "  built $(basename "$wheel")"
 ncamp=$("$bin/python" -m zipfile -l "$wheel" | grep -c 'granwall/campaigns/.*\.toml' || true)
