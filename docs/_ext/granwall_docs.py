@@ -8,6 +8,8 @@
   ``granwall.measure.profiles._VARIABLES``;
 - ``generated/api_modules.md``: one ``automodule`` per public module, so that a new module
   appears in the API reference without an edit here;
+- ``generated/science_toc.md``: the Science part of the contents, with ``docs/continuum.md``
+  when that page exists;
 - ``generated/gallery.md``: every figure of the paper with its caption (``paper_captions.json``,
   verbatim from the paper), the campaign that makes it, the drawing's own caption and the measured
   departure where one is recorded (``departures.toml``).
@@ -210,12 +212,25 @@ def api_modules() -> str:
     return "\n".join(lines)
 
 
+# ------------------------------------------------------------------------------ toctree
+#: the Science part of the table of contents; a page listed with ``?`` is linked when it exists
+#: (docs/continuum.md comes with issue 16's continuum work)
+SCIENCE = ["theory", "notes", "continuum?", "validation", "performance", "gallery"]
+
+
+def science_toc() -> str:
+    pages = [p.rstrip("?") for p in SCIENCE
+             if not p.endswith("?") or (DOCS / f"{p.rstrip('?')}.md").is_file()]
+    return "\n".join(["```{toctree}", ":maxdepth: 2", ":caption: Science", "", *pages, "```", ""])
+
+
 def generate(app=None) -> None:
     _write("config_fields.md", config_fields())
     _write("summary_keys.md", summary_keys())
     _write("profile_variables.md", profile_variables())
     _write("gallery.md", gallery())
     _write("api_modules.md", api_modules())
+    _write("science_toc.md", science_toc())
 
 
 def setup(app):
