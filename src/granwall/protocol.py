@@ -1,35 +1,44 @@
-"""The paper's steady-state recipe (II.D) built from an engine and observers, with checkpoints.
+"""The paper's steady-state recipe (II.D), built from an engine and observers.
 
 A run is a list of phases, each a number of bottom-wall collisions per particle (the paper's
-clock): ``settle`` (run.settle, discarded) then ``measure`` (run.measure, observed). The measured
-phase is cut into realizations spaced by ``measure.sample_interval`` wall collisions per particle
-(1/3 in the paper); after each the observers sample the state, and realizations are grouped into
-``run.batches`` batches for the standard errors.
+clock). Who acts in each::
 
-The engine runs inside numba between two realizations; control returns to Python only at those
-boundaries, which is where progress is shown and checkpoints are written.
+    settle  (run.settle, discarded)      the engine alone, in chunks of N wall impacts
+    steady  (run.steady, series only)    the engine alone: a series' re-steadying segment
+    measure (run.measure, observed)      realizations at fixed intervals of simulated time
+                                         (measure.sample_interval wall collisions per particle,
+                                         1/3 in the paper); after each, every observer
+                                         records the chunk's impacts and samples the state
+
+and, at every chunk boundary (the only places where control is back in Python): the fault
+checks (:mod:`granwall.faults`), a checkpoint every ``run.checkpoint_every_s`` seconds
+(:mod:`granwall.checkpoint`), the progress bar, and a pending SIGINT/SIGTERM
+(:mod:`granwall.interrupts`), which writes the checkpoint and stops. Realizations are grouped
+into ``run.batches`` batches for the jackknife errors. The summary is assembled by
+:mod:`granwall.run_summary`.
 """
 from __future__ import annotations
 
-import json
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Optional
 
-import numpy as np
-
-from . import __version__
-from . import config as config_mod
+from . import interrupts
+from .checkpoint import CHECKPOINT_FILE, read_checkpoint, write_checkpoint
 from .config import RunConfig
-from .io import read_npz, write_json, write_npz
-from .measure import observers_for
 from .engines import make_engine
-from .state import (COUNT_BOTTOM, COUNT_HEMI_HEMI, COUNT_HEMISPHERE, COUNT_SLIDING_BOTTOM,
-                    COUNT_SPHERE_SPHERE, COUNT_STEPS, COUNT_TOP_FLAT, State, initial_state)
+from .faults import FaultChecks
+from .io import write_json
+from .measure import observers_for
+from .progress import PhaseBar
+from .run_summary import assemble, sphere_collisions, total_collisions
+from .state import State, initial_state
 
 SUMMARY_FILE = "summary.json"
-CHECKPOINT_FILE = "state.npz"
+
+__all__ = ["CHECKPOINT_FILE", "SUMMARY_FILE", "CaseRun", "Progress", "default_observers",
+           "run_case", "sphere_collisions", "total_collisions"]
 
 
 def default_observers(cfg: RunConfig) -> list:
@@ -54,23 +63,12 @@ class Progress:
     counters_at_measure: list = field(default_factory=list)
     tc_collisions: int = 0          # collisions made elastic by the event engine's TC model
 
-    def to_array(self) -> np.ndarray:
-        return np.array(json.dumps(self.__dict__))
+    def to_dict(self) -> dict:
+        return asdict(self)
 
     @classmethod
-    def from_array(cls, a) -> "Progress":
-        return cls(**json.loads(str(a)))
-
-
-def total_collisions(counters: np.ndarray) -> int:
-    """All collisions resolved: sphere-sphere, walls, hemispheres and hemisphere-hemisphere."""
-    return int(counters[[COUNT_SPHERE_SPHERE, COUNT_BOTTOM, COUNT_TOP_FLAT, COUNT_HEMISPHERE,
-                         COUNT_HEMI_HEMI]].sum())
-
-
-def sphere_collisions(counters: np.ndarray) -> int:
-    return int(counters[[COUNT_SPHERE_SPHERE, COUNT_BOTTOM, COUNT_TOP_FLAT,
-                         COUNT_HEMISPHERE]].sum())
+    def from_dict(cls, d: dict) -> "Progress":
+        return cls(**{k: d[k] for k in cls.__dataclass_fields__ if k in d})
 
 
 class CaseRun:
@@ -100,6 +98,7 @@ class CaseRun:
             raise ValueError("a run needs exactly one 'measure' phase")
         self.observers = default_observers(cfg)
         self.engine = make_engine(cfg, self.state)
+        self.faults = FaultChecks(cfg, self.state)
         self.progress = Progress()
         n = self.state.n
         self.sample_chunk = max(1, int(round(cfg.measure.sample_interval * n)))
@@ -109,58 +108,52 @@ class CaseRun:
 
     # ---- checkpoints ------------------------------------------------------------------
     def checkpoint(self) -> None:
-        """Write state, config, progress and observer accumulators atomically to state.npz."""
+        """Check the state (a bad one raises faults.RunFault and is never written), then write
+        state, config, progress, phases and the observers' parts atomically to state.npz."""
         if self.out is None:
             return
-        arrays = {f"state_{k}": v for k, v in self.state.snapshot().items()}
-        arrays["config"] = np.array(json.dumps(self.cfg.to_dict()))
-        arrays["progress"] = self.progress.to_array()
-        arrays["phases"] = np.array(json.dumps(self.phases))
-        for obs in self.observers:
-            for k, v in obs.state_dict().items():
-                arrays[f"obs_{obs.name}_{k}"] = v
-        write_npz(self.out / CHECKPOINT_FILE, arrays)
+        self.faults.full(self.state)
+        write_checkpoint(self.out / CHECKPOINT_FILE, self.state, self.cfg,
+                         progress=self.progress.to_dict(),
+                         phases=[list(p) for p in self.phases],
+                         observers={obs.name: obs.state_dict() for obs in self.observers})
         self._last_checkpoint = time.monotonic()
 
     @classmethod
     def resume(cls, out) -> "CaseRun":
-        """Continue a run from ``out/state.npz`` exactly where its last checkpoint left it."""
+        """Continue a run from ``out/state.npz`` exactly where its last checkpoint left it
+        (the file is verified first: see :func:`granwall.checkpoint.read_checkpoint`)."""
         out = Path(out)
-        path = out / CHECKPOINT_FILE
-        if not path.is_file():
-            raise FileNotFoundError(f"{path}: no checkpoint to resume from")
-        data = read_npz(path)
-        cfg = config_mod.from_dict(json.loads(str(data["config"])))
-        state = State.from_snapshot({k[6:]: v for k, v in data.items() if k.startswith("state_")})
-        phases = [tuple(p) for p in json.loads(str(data["phases"]))]
-        run = cls(cfg, state=state, out=out, phases=phases)
-        run.progress = Progress.from_array(data["progress"])
+        ck = read_checkpoint(out / CHECKPOINT_FILE)
+        if ck.config is None or ck.progress is None or ck.phases is None:
+            from .checkpoint import CheckpointError
+            raise CheckpointError(f"{out / CHECKPOINT_FILE}: holds a state only, not a run to "
+                                  "resume")
+        run = cls(ck.config, state=ck.state, out=out, phases=ck.phases)
+        run.progress = Progress.from_dict(ck.progress)
         for obs in run.observers:
-            prefix = f"obs_{obs.name}_"
-            d = {k[len(prefix):]: v for k, v in data.items() if k.startswith(prefix)}
-            if d:
-                obs.load_state_dict(d)
+            part = ck.observer_part(obs.name)
+            if part:
+                obs.load_state_dict(part)
         return run
 
     # ---- running ----------------------------------------------------------------------
     def run(self, progress_bar: bool = True) -> dict:
-        """Run the remaining phases; returns the summary (also written to summary.json)."""
+        """Run the remaining phases; returns the summary (also written to summary.json).
+
+        Raises :class:`granwall.interrupts.Interrupted` (after checkpointing) when a signal
+        asked to stop, and :class:`granwall.faults.RunFault` when the state became unphysical.
+        """
         self.engine.warm_up()
         n = self.state.n
         total = sum(int(round(p[1] * n)) for p in self.phases)
         done_before = sum(int(round(p[1] * n)) for p in self.phases[:self.progress.phase])
-        bar = None
-        if progress_bar:
-            from tqdm import tqdm
-            bar = tqdm(total=total / n, unit="wall coll/particle", dynamic_ncols=True,
-                       initial=(done_before + self.progress.impacts) / n,
-                       bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} [{elapsed}<{remaining}]")
+        bar = PhaseBar(total / n, (done_before + self.progress.impacts) / n, progress_bar)
         try:
             while self.progress.phase < len(self.phases):
                 name, length = self.phases[self.progress.phase]
                 target = int(round(length * n))
-                if bar is not None:
-                    bar.set_description(name)
+                bar.phase(name)
                 if self.progress.phase_start_time < 0:
                     self.progress.phase_start_time = self.state.time
                 if name == "measure":
@@ -175,8 +168,8 @@ class CaseRun:
                 self.progress.phase_start_time = -1.0
                 self.checkpoint()
         finally:
-            if bar is not None:
-                bar.close()
+            bar.close()
+        self.faults.full(self.state)
         summary = self.summary()
         if self.out is not None:
             write_json(self.out / SUMMARY_FILE, summary)
@@ -184,7 +177,7 @@ class CaseRun:
                 obs.write(self.out)
         return summary
 
-    def _advance(self, n_impacts: int = 2**62, until: float = float("inf")) -> np.ndarray:
+    def _advance(self, n_impacts: int = 2**62, until: float = float("inf")):
         """Run the engine to ``n_impacts`` wall impacts or time ``until``; keep the books."""
         t0 = time.perf_counter()
         tc0 = self.engine.stats()["tc_collisions"]
@@ -192,21 +185,29 @@ class CaseRun:
         self.progress.engine_seconds += time.perf_counter() - t0
         self.progress.tc_collisions += self.engine.stats()["tc_collisions"] - tc0
         self.progress.impacts += len(impacts)
+        self.faults.after_chunk(self.state)
         return impacts
 
-    def _maybe_checkpoint(self) -> None:
+    def _between_chunks(self) -> None:
+        """A chunk is done and the books are consistent: stop on a signal, or checkpoint when
+        it is time."""
+        signum = interrupts.requested()
+        if signum is not None:
+            self.checkpoint()
+            name = self.phases[self.progress.phase][0] if self.progress.phase < len(
+                self.phases) else "end"
+            raise interrupts.Interrupted(signum, f"{name}, t = {self.state.time:.6g}")
         if time.monotonic() - self._last_checkpoint >= self.cfg.run.checkpoint_every_s:
             self.checkpoint()
 
-    def _settle(self, target: int, bar) -> None:
+    def _settle(self, target: int, bar: PhaseBar) -> None:
         chunk = max(1, self.state.n)
         while self.progress.impacts < target:
             imp = self._advance(min(chunk, target - self.progress.impacts))
-            if bar is not None:
-                _advance_bar(bar, len(imp) / self.state.n)
-            self._maybe_checkpoint()
+            bar.advance(len(imp) / self.state.n)
+            self._between_chunks()
 
-    def _measure(self, target: int, bar) -> None:
+    def _measure(self, target: int, bar: PhaseBar) -> None:
         """Realizations at fixed intervals of simulation time, worth ``sample_interval`` wall
         collisions per particle at the impact rate of the previous phase (a probe of N
         impacts when there is none): sampling when an impact count is reached would always
@@ -236,64 +237,12 @@ class CaseRun:
             for obs in self.observers:
                 while obs.batch < batch:
                     obs.next_batch()
-            if bar is not None:  # the measured phase counts realizations
-                _advance_bar(bar, target / self.state.n / self.n_realizations)
-            self._maybe_checkpoint()
+            bar.advance(target / self.state.n / self.n_realizations)  # counts realizations
+            self._between_chunks()
 
     # ---- results ----------------------------------------------------------------------
     def summary(self) -> dict:
-        s = self.state
-        p = self.progress
-        out: dict = {}
-        replicas: dict = {}
-        for obs in self.observers:
-            part = dict(obs.summary())
-            replicas.update(part.pop("jackknife", {}))
-            out.update(part)
-        coll = total_collisions(s.counters)
-        secs = p.engine_seconds
-        c0 = np.array(p.counters_at_measure or [0] * len(s.counters))
-        out.update({
-            "n_particles": s.n,
-            "n_hemispheres": s.n_hemispheres,
-            "collisions": coll,
-            "sphere_collisions": sphere_collisions(s.counters),
-            "wall_collisions": int(s.counters[COUNT_BOTTOM]),
-            "collisions_by_kind": {
-                "sphere_sphere": int(s.counters[COUNT_SPHERE_SPHERE]),
-                "bottom_wall": int(s.counters[COUNT_BOTTOM]),
-                "top_plane": int(s.counters[COUNT_TOP_FLAT]),
-                "sphere_hemisphere": int(s.counters[COUNT_HEMISPHERE]),
-                "hemisphere_hemisphere": int(s.counters[COUNT_HEMI_HEMI]),
-            },
-            "measured_collisions": coll - total_collisions(c0),
-            "measured_sliding_bottom": int(s.counters[COUNT_SLIDING_BOTTOM] -
-                                           c0[COUNT_SLIDING_BOTTOM]),
-            "steps": int(s.counters[COUNT_STEPS]),
-            "tc_collisions": int(p.tc_collisions),
-            "tc_fraction": p.tc_collisions / max(sphere_collisions(s.counters), 1),
-            "time": s.time,
-            "dt": float(s.clock[1]),
-            "mean_overlap": self.engine.stats()["mean_overlap"],
-            "elapsed_s": secs,
-            "collisions_per_s": coll / secs if secs > 0 else float("nan"),
-            "sphere_collisions_per_s": sphere_collisions(s.counters) / secs if secs > 0
-            else float("nan"),
-            "engine": self.cfg.run.engine,
-            "seed": self.cfg.run.seed,
-            "version": __version__,
-            "config": self.cfg.to_dict(),
-            # for every key with an _err twin, its B leave-one-batch-out estimates (the same
-            # batches for every observer): the jackknife error of any function f of several
-            # keys is sqrt((B-1)/B sum_b (f_b - mean f)^2) over f_b = f(key_b, ...)
-            "jackknife": {"n_batches": len(next(iter(replicas.values()), [])), **replicas},
-        })
-        return out
-
-
-def _advance_bar(bar, amount: float) -> None:
-    """Advance a progress bar without passing its total (tqdm cannot format that)."""
-    bar.update(max(0.0, min(amount, bar.total - bar.n)))
+        return assemble(self.cfg, self.state, self.progress, self.engine, self.observers)
 
 
 def run_case(cfg: RunConfig, out=None, state: Optional[State] = None,

@@ -38,7 +38,9 @@ import numpy as np
 from . import __version__
 from . import config as config_mod
 from .config import ConfigError, RunConfig
-from .io import json_safe, read_json, read_npz, write_json, write_npz
+from .checkpoint import (CHECKPOINT_FILE, CheckpointError, check_state_matches, read_checkpoint,
+                         read_state, write_state)
+from .io import json_safe, read_json, write_json
 from .state import State, initial_state
 
 POINT_FILE = "point.json"
@@ -108,16 +110,6 @@ def adapt_state(state: State, old: RunConfig, new: RunConfig) -> State:
     if dU != 0.0:
         s.hvel[:, 0] += dU
     return s
-
-
-def read_state(path) -> State:
-    """The state stored in ``initial.npz`` or a checkpoint ``state.npz``."""
-    data = read_npz(path)
-    return State.from_snapshot({k[6:]: v for k, v in data.items() if k.startswith("state_")})
-
-
-def write_state(path, state: State) -> None:
-    write_npz(path, {f"state_{k}": v for k, v in state.snapshot().items()})
 
 
 # ---------------------------------------------------------------------------------- points
@@ -235,21 +227,23 @@ def _initial(spec: PointSpec, cfg: RunConfig) -> State:
     if not is_done(prev):
         raise RuntimeError(f"{prev}: the previous point of the series is not done")
     prev_cfg = config_mod.from_dict(read_json(prev / POINT_FILE)["config"])
-    return adapt_state(read_state(prev / "state.npz"), prev_cfg, cfg)
+    state = adapt_state(read_state(prev / CHECKPOINT_FILE), prev_cfg, cfg)
+    check_state_matches(state, cfg, f"{prev / CHECKPOINT_FILE}")
+    return state
 
 
 def _resumable(folder: Path, spec: PointSpec) -> bool:
     """A checkpoint of this very point, taken part-way, that CaseRun.resume can continue."""
-    from .protocol import CHECKPOINT_FILE
     path = folder / CHECKPOINT_FILE
     if not path.is_file() or not (folder / INITIAL_FILE).is_file():
         return False
     try:
-        data = read_npz(path)
-        return (json_safe(json.loads(str(data["config"]))) == json_safe(spec.config)
-                and json_safe(json.loads(str(data["phases"]))) == json_safe(spec.phases))
-    except Exception:  # an unreadable checkpoint: start the point again
+        ck = read_checkpoint(path)
+    except CheckpointError:  # an unreadable or damaged checkpoint: start the point again
         return False
+    return (ck.config is not None and ck.phases is not None
+            and json_safe(ck.config.to_dict()) == json_safe(spec.config)
+            and json_safe([list(p) for p in ck.phases]) == json_safe(spec.phases))
 
 
 class PointTimeout(RuntimeError):

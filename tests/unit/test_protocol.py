@@ -60,7 +60,7 @@ def test_resume_repeats_the_uninterrupted_run(short_run, tmp_path):
     cfg = cfg.model_copy(deep=True)
     cfg.run.checkpoint_every_s = 1e-9
     run = CaseRun(cfg, out=tmp_path)
-    original = run._maybe_checkpoint
+    original = run._between_chunks
     calls = {"n": 0}
 
     class Killed(Exception):
@@ -72,7 +72,7 @@ def test_resume_repeats_the_uninterrupted_run(short_run, tmp_path):
         if calls["n"] == 7 + 3:  # 3 settle chunks, then 7 realizations
             raise Killed
 
-    run._maybe_checkpoint = checkpoint_then_die
+    run._between_chunks = checkpoint_then_die
     with pytest.raises(Killed):
         run.run(progress_bar=False)
     data = read_npz(tmp_path / "state.npz")
@@ -111,3 +111,39 @@ def test_jackknife_replicates_reproduce_every_error(short_run):
     # a derived quantity: S/N from the replicates of S and N equals the observer's own S_over_N
     ratio = np.array(jk["S"]) / np.array(jk["N"])
     assert np.allclose(ratio, jk["S_over_N"], rtol=1e-12)
+
+
+def test_a_signal_checkpoints_at_the_next_chunk_and_the_resume_is_exact(short_run, tmp_path):
+    """SIGTERM (as the flag of granwall.interrupts) in the middle of the measured phase: the run
+    stops at the end of that realization with Interrupted (exit code 143), its checkpoint holds
+    that realization, and resuming gives the uninterrupted summary bit for bit."""
+    import signal
+
+    from granwall import interrupts
+
+    cfg, _, summary = short_run
+    run = CaseRun(cfg, out=tmp_path)
+    original = run._advance
+    calls = {"n": 0}
+
+    def advance_then_signal(*a, **k):
+        got = original(*a, **k)
+        calls["n"] += 1
+        if calls["n"] == 3 + 1 + 5:  # 3 settle chunks, the rate probe... then 5 realizations
+            interrupts.request(signal.SIGTERM)
+        return got
+
+    run._advance = advance_then_signal
+    try:
+        with pytest.raises(interrupts.Interrupted) as info:
+            run.run(progress_bar=False)
+    finally:
+        interrupts.clear()
+    assert info.value.exit_code == 143
+    assert not (tmp_path / "summary.json").exists()
+    data = read_npz(tmp_path / "state.npz")
+    done = json.loads(str(data["progress"]))["realization"]
+    assert 0 < done < run.n_realizations
+    resumed = CaseRun.resume(tmp_path).run(progress_bar=False)
+    assert ({k: v for k, v in resumed.items() if k not in TIMING}
+            == {k: v for k, v in summary.items() if k not in TIMING})

@@ -1,0 +1,29 @@
+"""The progress bar of a run, in the paper's clock (wall collisions per particle)."""
+from __future__ import annotations
+
+
+class PhaseBar:
+    """A tqdm bar over ``total`` wall collisions per particle, starting at ``initial``; every
+    method is a no-op when ``enabled`` is false (quiet runs, workers)."""
+
+    def __init__(self, total: float, initial: float = 0.0, enabled: bool = True):
+        self._bar = None
+        if enabled:
+            from tqdm import tqdm
+            self._bar = tqdm(total=total, unit="wall coll/particle", dynamic_ncols=True,
+                             initial=initial,
+                             bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} [{elapsed}<{remaining}]")
+
+    def phase(self, name: str) -> None:
+        if self._bar is not None:
+            self._bar.set_description(name)
+
+    def advance(self, amount: float) -> None:
+        """Move on by ``amount``, never past the total (tqdm cannot format that)."""
+        bar = self._bar
+        if bar is not None:
+            bar.update(max(0.0, min(amount, bar.total - bar.n)))
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
