@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .io import read_json
+from .theory.kinetic import flux_maxwellian, maxwellian
 
 #: (key, meaning) rows of the table, by section; a key missing from the summary is skipped
 TABLE = [
@@ -205,19 +206,6 @@ def plot_profiles(ds, path) -> Path:
                  rf"$\sigma$, {ds.attrs.get('realizations', '?')} realizations; "
                  rf"T at the wall = {float(T_local[0]):.4g} $T_0$; bands: $\pm$1 std. error")
     return _save(fig, path)
-
-
-def flux_maxwellian(ux, uy, uz):
-    """phi of Eq. (32) for a flux-weighted Maxwellian, c_y < 0 side: (9/2pi)|u_y| e^(-3u^2/2)
-    with u = C/sqrt(3T) (the after-impact one of an elastic wall is its mirror image)."""
-    u2 = ux ** 2 + uy ** 2 + uz ** 2
-    return 9.0 / (2.0 * math.pi) * np.abs(uy) * np.exp(-1.5 * u2)
-
-
-def maxwellian(ux, uy, uz):
-    """phi of Eq. (32) for the Maxwellian itself: (3/2pi)^(3/2) e^(-3u^2/2), u = C/sqrt(3T)."""
-    u2 = ux ** 2 + uy ** 2 + uz ** 2
-    return (1.5 / math.pi) ** 1.5 * np.exp(-1.5 * u2)
 
 
 def _section(ax, sec, dim, marker, label, per_count):

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from granwall.kernels.events import pair_time_branchless, crossing_time, hemisphere_time, pair_time
+from granwall.kernels.events import hemisphere_time, pair_time, pair_time_branchless
 
 DT = 2e-4        # brute-force step [sigma/sqrt(T0)]
 HORIZON = 4.0    # brute-force search window
@@ -133,25 +133,6 @@ def test_overlap_conventions():
     assert t == pytest.approx(1.0 + math.sqrt(1.0 - 0.1), rel=1e-12)  # 0.95 + t - t^2/2 = 1
     t = hemisphere_time(0.95, 0.0, 0.0, -0.2, 0.0, 0.0, -0.5)
     assert t == math.inf  # sinks through and leaves on the far side
-
-
-@pytest.mark.parametrize("acc", [0.0, 0.7, -0.7])
-def test_crossing_time_matches_brute_force(acc):
-    rng = np.random.default_rng(5)
-    for _ in range(300):
-        u = -rng.uniform(0.0, 1.5)
-        v = rng.normal()
-        t = crossing_time(u, v, acc)
-        ts = np.arange(0.0, 6.0, 1e-4)
-        path = u + v * ts + 0.5 * acc * ts**2
-        up = np.nonzero(path >= 0.0)[0]
-        if len(up) == 0:
-            assert t == math.inf or t > 6.0 - 1e-3
-        else:
-            assert t == pytest.approx(ts[up[0]], abs=2e-4)
-    # on the face and moving out: now; outside moving in, never turned back: never
-    assert crossing_time(0.0, 1.0, 0.0) == 0.0
-    assert crossing_time(1e-16, -1.0, 0.0) == math.inf
 
 
 def test_bisection_root_lies_at_contact():

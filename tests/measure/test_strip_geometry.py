@@ -140,3 +140,17 @@ def test_mass_integrates_at_every_realization_of_a_real_run():
     assert check.samples >= 100
     assert check.penetrating > 0  # the test has teeth: some realizations hold such spheres
     assert check.worst < 1e-13
+
+
+def test_cap_fraction_kernel_and_numpy_agree():
+    """The spherical cap is written once per layer: numpy (segments) and numba (strips)."""
+    from granwall.kernels.strips import _below
+    from granwall.measure.segments import fraction_below
+
+    y = np.linspace(-0.7, 2.3, 301)
+    for level in (0.0, 0.12, 0.5, 1.0, 1.37):
+        want = fraction_below(y, level)
+        got = np.array([_below(level, v) for v in y])
+        assert np.allclose(got, want, rtol=1e-14, atol=1e-15)
+    assert fraction_below(0.5, 1.0) == 1.0 and fraction_below(0.5, 0.0) == 0.0
+    assert fraction_below(0.5, 0.5) == pytest.approx(0.5, rel=1e-15)

@@ -1,4 +1,6 @@
 """Collision integral and 2-D transition relations, Eqs. (37)-(42)."""
+import math
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -58,3 +60,17 @@ def test_wall_layer_transition_fraction():
     assert K.wall_layer_transition_fraction(8.0) > nu
     with pytest.raises(ValueError):
         K.wall_layer_transition_fraction(-1.0)
+
+
+def test_maxwellians_of_the_histograms_are_normalised():
+    """Eq. (33): phi integrates to one over the dimensionless velocity space; the flux-weighted
+    one over the incoming half (u_y < 0), with mean incoming u_y = -sqrt(pi/6) (-1.25 sqrt(T))."""
+    from granwall.theory.kinetic import flux_maxwellian, maxwellian
+
+    u = np.linspace(-3.0, 3.0, 241)
+    du = u[1] - u[0]
+    X, Y, Z = np.meshgrid(u, u, u, indexing="ij")
+    assert maxwellian(X, Y, Z).sum() * du**3 == pytest.approx(1.0, rel=1e-6)
+    f = np.where(Y < 0, flux_maxwellian(X, Y, Z), 0.0)
+    assert f.sum() * du**3 == pytest.approx(1.0, rel=1e-3)
+    assert (f * Y).sum() / f.sum() == pytest.approx(-math.sqrt(math.pi / 6.0), rel=1e-3)

@@ -8,7 +8,7 @@ every collision type; the reduced mass m* is an argument:
 - sphere-hemisphere: m* = m (the hemisphere has infinite mass and no spin), particle properties;
 - hemisphere-hemisphere: m* = m_h/2, e = 1, mu = 0 (frictionless, elastic), spins zero.
 
-Conventions (NOTES.md): n points from body 2 to body 1; an approaching pair has g . n < 0.
+Conventions (docs/notes.md): n points from body 2 to body 1; an approaching pair has g . n < 0.
 Velocities and spins are updated with Eq. (1) and Eq. (2) with I = m sigma^2 / 10.
 """
 import math
@@ -111,7 +111,7 @@ def collide_sphere_fixed(v, w, i, nx, ny, nz, ux, uy, uz, e, mu, beta0, jbuf):
 
     Used for the flat walls (u = 0 at the bottom, (U, 0, 0) at the top) and the hemispheres of
     the thermostat. ``n`` points from the body to the sphere. m* = m = 1. Returns the sliding flag;
-    ``jbuf`` receives J on the sphere. g = c - u - (sigma/2) omega x n (NOTES.md).
+    ``jbuf`` receives J on the sphere. g = c - u - (sigma/2) omega x n (docs/notes.md).
     """
     sx = 0.5 * w[i, 0]
     sy = 0.5 * w[i, 1]

@@ -243,31 +243,3 @@ def hemisphere_time(dx, dy, dz, wx, wy, wz, a):
         if fl >= 0.0 and fu < 0.0:
             return _f_root(l, u, dx, dy, dz, wx, wy, wz, a)
     return INF
-
-
-@njit(cache=True)
-def crossing_time(u, v, acc):
-    """First time t >= 0 at which u(t) = u + v t + (acc/2) t^2 crosses 0 upwards.
-
-    ``u`` is the signed distance *outside* a cell face (u < 0: inside), ``v`` and ``acc`` the
-    outward velocity and acceleration. A particle on or beyond the face and moving outward
-    crosses now (t = 0), so that round-off can never keep a particle outside its cell.
-    """
-    if u >= 0.0:
-        if v > 0.0:
-            return 0.0
-        if acc <= 0.0:
-            return INF
-        disc = v * v - 2.0 * acc * u
-        if disc < 0.0:
-            return 0.0  # turns round while still outside
-        return (-v + math.sqrt(disc)) / acc
-    disc = v * v - 2.0 * acc * u
-    if disc < 0.0:
-        return INF
-    s = math.sqrt(disc)
-    if v > 0.0:
-        return -2.0 * u / (v + s)
-    if acc > 0.0:
-        return (s - v) / acc
-    return INF

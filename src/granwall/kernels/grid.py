@@ -1,4 +1,5 @@
-"""Search grids (linked cells) for the overlap detection of the time-stepping engine (II.A).
+"""Search grids (linked cells) and the minimum image, for both engines (II.A): the overlap
+integrator's Verlet lists and hemisphere cells, and the event engine's minimum image.
 
 The cell is cut into cells at least one diameter wide, so that every overlapping pair lies in the
 same or in adjacent cells. x and z are periodic (at least three cells each, so a half shell of

@@ -36,6 +36,8 @@ def strip_of(v, edges):
 
 @njit(cache=True)
 def _below(level, y):
+    """Volume fraction of a unit sphere at y below ``level``: the kernel twin of
+    ``measure.segments.fraction_below`` (tests/measure/test_strip_geometry.py compares them)."""
     h = level - y + 0.5
     if h <= 0.0:
         return 0.0

@@ -10,8 +10,9 @@ spread of the whole sample:
   two maxima. The grid is centred on the mean of the pooled before + after velocities ("the mean
   particle velocity") and its widths are lambda_a = s_a / 10, s_a the standard deviation of
   component a of the pooled velocities. (A grid built from the incoming velocities alone is
-  centred near C_y = -1.25 sqrt(T) and spans only +-2 s_y around it, so it would hold no
-  outgoing velocity.)
+  centred on their mean, -sqrt(pi T/2) = -1.25 sqrt(T) for a flux-weighted Maxwellian and
+  -1.66 sqrt(T) measured at the Fig. 22 point, and spans only +-2 s_y around it, so it would
+  hold no outgoing velocity.)
 - phi_before = (3T)^(3/2) / (lambda_x lambda_y lambda_z) eps_before / N_c (Eq. (32)), and
   phi_after likewise; ``phi`` = (phi_before + phi_after) / 2 is the paper's single histogram of
   the 2 N_c recorded velocities. By Eq. (33), sum(phi) lambda_x lambda_y lambda_z / (3T)^(3/2)
@@ -20,8 +21,10 @@ spread of the whole sample:
 - T is the wall temperature ``T_wall`` of the strip profiles: the mass-averaged tr<CC>/3 of the
   strip [0, strip_width) over the measurement's realizations (the paper's T at the wall, II.E),
   spheres inside the wall left out as in :mod:`granwall.measure.profiles`; this observer
-  accumulates it itself. For a Maxwellian it equals the variance of the tangential components
-  of the impact velocities (flux weighting acts on c_y only).
+  accumulates it itself. For a Maxwellian it would equal the variance of the tangential components
+  of the impact velocities (flux weighting acts on c_y only); the measured distribution is not
+  one: at the Fig. 22 point (e = 0.9, mu = 0.3, U = 0.6, 40 wall collisions per particle) that
+  variance is 1.26-1.29 T.
 - The coordinates are fluctuation velocities in units of sqrt(3T): C_a = (bin centre - <c_a>_0) /
   sqrt(3T), <c>_0 the mean velocity of the same strip. So Fig. 22 is
   ``ds.phi.sel(Cx=0, Cz=0, method="nearest")`` and Fig. 23's sections are

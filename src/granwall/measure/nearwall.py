@@ -20,7 +20,7 @@ y = sigma/2, [0.48, 0.60) for w = 0.12):
   the strip (normalised by the full density, so it equals T/2 for an isotropic distribution).
   Velocities are taken about zero, the mean normal velocity at a wall in a steady state. (The
   mean of c_y^2 over the impact records is another quantity: flux-weighted, 2T for a
-  Maxwellian.)
+  Maxwellian and 4.8 T measured at the Fig. 22 point.)
 - ``eta`` = N / (rho_p (1 + e) Cy2_incoming), rho_p = 6/pi (Fig. 28); Eq. (37) predicts
   eta = <=nu=>_{sigma/2}. N = sum of J_y / (Lx Lz t) over the bottom-wall impacts. Since
   J_y = m (1 + e) |c_y| exactly, eta / nu_center_contact_fit - 1 measures only how far the

@@ -44,7 +44,7 @@ from ..kernels import layout
 from ..kernels.strips import accumulate_strips
 from . import nearwall
 from .base import Observer
-from .segments import SPHERE_VOLUME
+from .segments import SPHERE_VOLUME, fraction_below
 
 COMPONENTS = ("x", "y", "z")
 PAIRS = ("xx", "yy", "zz", "xy", "xz", "yz")
@@ -79,12 +79,6 @@ def strip_edges(Ly: float, width: float) -> np.ndarray:
     edges = np.arange(n + 1, dtype=np.float64) * width
     edges[-1] = Ly
     return edges
-
-
-def _fraction_below(y, level):
-    """Fraction of unit-diameter spheres centred at ``y`` below the plane ``level``: h^2 (3 - 2h)."""
-    h = np.clip(level - y + 0.5, 0.0, 1.0)
-    return h * h * (3.0 - 2.0 * h)
 
 
 def strip_index(y, edges) -> np.ndarray:
@@ -127,7 +121,7 @@ def strip_overlaps(y, edges):
     levels = np.asarray(edges, dtype=np.float64).copy()
     levels[0], levels[-1] = -np.inf, np.inf  # rows sum to one for any y, inside the walls or not
     yy = y[:, None]
-    frac = _fraction_below(yy, levels[idx + 1]) - _fraction_below(yy, levels[idx])
+    frac = fraction_below(yy, levels[idx + 1]) - fraction_below(yy, levels[idx])
     frac = np.where(valid, frac, 0.0)
     return idx, frac
 

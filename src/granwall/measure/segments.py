@@ -17,9 +17,16 @@ def volume_below(y, level):
     return np.pi * h * h * (1.5 - h) / 3.0
 
 
+def fraction_below(y, level):
+    """Fraction of the volume of unit-diameter spheres centred at ``y`` below ``level``,
+    h^2 (3 - 2h) (the numba kernels' twin is ``kernels.strips._below``; a test checks that they
+    agree)."""
+    return volume_below(y, level) / SPHERE_VOLUME
+
+
 def fraction_in_strip(y, lower, upper):
     """Fraction of each sphere's volume inside the strip lower <= y' < upper (0..1)."""
-    return (volume_below(y, upper) - volume_below(y, lower)) / SPHERE_VOLUME
+    return (volume_below(y, upper) - volume_below(y, lower)) / SPHERE_VOLUME  # (kept: same bits)
 
 
 def strip_weights_first(y, width):

@@ -3,7 +3,7 @@
 Every public function of the theory library takes ``array_like`` arguments, broadcasts them with
 numpy's rules and returns an ``ndarray`` of the broadcast shape, or a numpy scalar when every
 argument is a scalar. Collision properties outside the physical ranges of the paper's model
-(``0 <= e <= 1``, ``-1 <= beta0 <= 1``, ``mu >= 0``; NOTES.md, section II.B) are rejected with a
+(``0 <= e <= 1``, ``-1 <= beta0 <= 1``, ``mu >= 0``; docs/notes.md, section II.B) are rejected with a
 ``ValueError`` because energy can increase there. NaN passes through unchecked.
 """
 from __future__ import annotations

@@ -23,7 +23,7 @@ simulations with ``0.5 <= e <= 1``, ``0.1 <= mu <= 0.4`` and ``0 <= beta0 <= 0.6
       Q / (N sqrt(3T)) = d1 (1 + e) mu^2 + d2 (1 - e) mu - d3 (1 - e).
 
 The paper's constants are :data:`PAPER`. ``b1 = 0.02`` is kept as printed, although Jenkins' limit
-it is compared with is ``3/14 = 0.214`` (NOTES.md, III.A); the refit tells what the data want.
+it is compared with is ``3/14 = 0.214`` (docs/notes.md, III.A); the refit tells what the data want.
 
 The refits (:func:`refit_stress_ratio`, :func:`refit_flux`) live in
 :mod:`granwall.theory.refit` and are re-exported here.

@@ -12,7 +12,7 @@ How Eq. (34) was checked (the HAB paper itself could not be consulted here):
 
 - at ``zeta = 0`` it reduces to Eq. (35) exactly once ``h11 = -1`` inside the core: the last
   integral is then ``-12 nu (theta1/20 + theta2/30) = -(1/5) nu (3 theta1 + 2 theta2)``, which
-  cancels the third term (NOTES.md). Without ``h11 = -1`` for t < 1 one gets 2.63 instead of
+  cancels the third term (docs/notes.md). Without ``h11 = -1`` for t < 1 one gets 2.63 instead of
   3.27 at nu = 0.3;
 - Eq. (35) is the contact value of Lebowitz's PY mixture solution,
   ``g12 = 1/(1 - nu) + 3 nu d1 d2 / ((1 - nu)^2 (d1 + d2))`` with the wall diameter
@@ -30,7 +30,7 @@ How Eq. (34) was checked (the HAB paper itself could not be consulted here):
   underestimate is the known weakness of the PY wall theory, consistent with the paper's remark
   that (35) underpredicts the simulated contact density (Waisman, Henderson and Lebowitz).
 
-The exact g12 becomes negative above nu of about 0.46 (paper, NOTES.md); it is not clipped.
+The exact g12 becomes negative above nu of about 0.46 (paper, docs/notes.md); it is not clipped.
 """
 from __future__ import annotations
 
@@ -187,7 +187,7 @@ def g12_wall(zeta, nu):
 
     with ``alpha1 = (1 + 2nu)^2/(1 - nu)^4``, ``theta1 = -2 nu (1 + nu/2)(1 + 2nu)/(1 - nu)^4``,
     ``theta2 = nu alpha1 / 2`` and ``h11 = g11 - 1`` from :func:`g11_percus_yevick`, equal to
-    -1 inside the core (NOTES.md). The integrals are done by 32-point Gauss-Legendre on pieces
+    -1 inside the core (docs/notes.md). The integrals are done by 32-point Gauss-Legendre on pieces
     split at the integers, where g11 jumps (t = 1) or has derivative discontinuities; doubling
     the nodes changes g12 by < 1e-12 at nu = 0.3, 7e-12 at 0.5 and 3e-10 at 0.7. See the module
     docstring for how Eq. (34) was checked.

@@ -134,7 +134,7 @@ def stress_ratio_all_sliding(mu):
     Notes
     -----
     Eq. (22) is the ``r -> inf`` limit. In Jenkins' delta-distribution model the all-sliding
-    value is ``mu [1 - 1/(10 r^2)]`` (NOTES.md, III.A), which with Eq. (43) satisfies
+    value is ``mu [1 - 1/(10 r^2)]`` (docs/notes.md, III.A), which with Eq. (43) satisfies
     ``Q = g0 S - D`` exactly.
     """
     mu = check_mu(mu)
@@ -196,7 +196,7 @@ def dissipation_all_sliding(r, e, mu):
     """Normalized dissipation at the wall in the all-sliding limit, Eq. (43).
 
     ``D / (N sqrt(3T)) = mu [r - (21/16)(1 + e) mu + 1/(10 r)] + (3/8)(1 - e)``; the ``o(1/r^3)``
-    remainder (``O(1/r^3)`` per NOTES.md) is dropped.
+    remainder (``O(1/r^3)`` per docs/notes.md) is dropped.
 
     Parameters
     ----------
@@ -245,7 +245,7 @@ def friction_regime(e, mu, beta0):
     """Which of Jenkins' two limits applies to a wall, from ``mu0_bar`` of Eq. (19).
 
     The paper's criteria "mu > mu/mu0_bar" and "mu < mu/mu0_bar" (section III.A) are garbled; as
-    in NOTES.md they are read as ``mu0_bar > 1`` (large friction / no sliding) and
+    in docs/notes.md they are read as ``mu0_bar > 1`` (large friction / no sliding) and
     ``mu0_bar < 1`` (small friction / all sliding). The boundary case ``mu0_bar = 1`` is labelled
     all sliding. ``mu = inf`` is always no sliding.
 

@@ -1,8 +1,9 @@
 """Collision integral at the wall and the 2-D phase transition of the wall layer, Eqs. (37)-(42).
 
-Louge (Phys. Fluids 6, 2253, 1994; doi:10.1063/1.868176), sections IV.D-IV.E. Lengths are in
-sphere diameters sigma where the result is dimensionless; ``T`` is the translational granular
-temperature per unit mass, ``(1/3) <<C^2>>`` [m^2 s^-2].
+Louge (Phys. Fluids 6, 2253, 1994; doi:10.1063/1.868176), sections IV.D-IV.E. Units are the
+package's: sigma = m = T0 = 1, so lengths are in sigma, densities in m / sigma^3 (the material
+density of a unit sphere is rho_p = 6/pi), temperatures (per unit mass, ``(1/3) <<C^2>>``) in T0
+and stresses in m T0 / sigma^3. Every formula is homogeneous, so any consistent units work.
 """
 from __future__ import annotations
 
@@ -22,6 +23,8 @@ __all__ = [
     "disk_contact_value",
     "disk_pressure",
     "wall_layer_transition_fraction",
+    "maxwellian",
+    "flux_maxwellian",
 ]
 
 #: ``3 sqrt(2) / pi^(3/2) = (6/pi) / sqrt(2 pi) = 0.76192``, the prefactor of Eq. (39).
@@ -37,12 +40,12 @@ def normal_stress(rho_p, nu, g12_0, e, cy_minus_sq):
     """Normal stress of the wall on the flow from the collision integral, Eq. (37).
 
     ``N = g12(0) nu* rho_p (1 + e) <C_y^- C_y^->``, with ``<C_y^- C_y^->`` the mean square normal
-    velocity of spheres about to strike the wall, normalized by the full density (NOTES.md).
+    velocity of spheres about to strike the wall, normalized by the full density (docs/notes.md).
 
     Parameters
     ----------
     rho_p : array_like
-        Material density of the spheres [kg m^-3].
+        Material density of the spheres [m / sigma^3].
     nu : array_like
         Bulk volume fraction nu* [-].
     g12_0 : array_like
@@ -50,12 +53,12 @@ def normal_stress(rho_p, nu, g12_0, e, cy_minus_sq):
     e : array_like
         Normal restitution of the wall [-].
     cy_minus_sq : array_like
-        ``<C_y^- C_y^->`` [m^2 s^-2].
+        ``<C_y^- C_y^->`` [T0].
 
     Returns
     -------
     ndarray or numpy scalar
-        N [Pa].
+        N [m T0 / sigma^3].
     """
     e = check_e(e)
     rho_p, nu, g12_0 = as_float(rho_p, "rho_p"), as_float(nu, "nu"), as_float(g12_0, "g12_0")
@@ -71,7 +74,7 @@ def normal_stress_isotropic(rho_p, nu, g12_0, e, T):
     Parameters
     ----------
     rho_p : array_like
-        Material density of the spheres [kg m^-3].
+        Material density of the spheres [m / sigma^3].
     nu : array_like
         Bulk volume fraction nu* [-].
     g12_0 : array_like
@@ -79,12 +82,12 @@ def normal_stress_isotropic(rho_p, nu, g12_0, e, T):
     e : array_like
         Normal restitution of the wall [-].
     T : array_like
-        Translational granular temperature at the wall [m^2 s^-2].
+        Translational granular temperature at the wall [T0].
 
     Returns
     -------
     ndarray or numpy scalar
-        N [Pa]. With ``rho_p = T = 1`` this is the dimensionless ``N / (rho_p T)`` of Fig. 14.
+        N [m T0 / sigma^3]. With ``rho_p = T = 1`` this is the dimensionless ``N / (rho_p T)`` of Fig. 14.
     """
     return normal_stress(rho_p, nu, g12_0, e, 0.5 * as_float(T, "T"))
 
@@ -98,13 +101,13 @@ def relative_normal_stress(N, rho_p, e, cy_minus_sq):
     Parameters
     ----------
     N : array_like
-        Measured normal stress [Pa].
+        Measured normal stress [m T0 / sigma^3].
     rho_p : array_like
-        Material density [kg m^-3].
+        Material density [m / sigma^3].
     e : array_like
         Normal restitution of the wall [-].
     cy_minus_sq : array_like
-        ``<C_y^- C_y^->`` of impinging spheres [m^2 s^-2].
+        ``<C_y^- C_y^->`` of impinging spheres [T0].
 
     Returns
     -------
@@ -171,11 +174,11 @@ def disk_pressure(rho_p, nu_delta, T_delta):
     Parameters
     ----------
     rho_p : array_like
-        Material density of the disks per unit area [kg m^-2].
+        Material density of the disks per unit area [m / sigma^2].
     nu_delta : array_like
         Surface fraction nu*_Delta [-].
     T_delta : array_like
-        Granular temperature of the disks [m^2 s^-2].
+        Granular temperature of the disks [T0].
 
     Returns
     -------
@@ -191,7 +194,7 @@ def wall_layer_transition_fraction(pressure_ratio: float = TRANSITION_PRESSURE_R
     """Surface fraction of the wall layer at its 2-D fluid-solid transition, Eqs. (40)-(42).
 
     Eq. (40), ``N_Delta / (rho_Delta T_Delta) = 6.9``, with ``rho_Delta = rho_p nu_Delta`` the
-    density of the hexagonal close packing, ``nu_Delta = pi sqrt(3)/6`` (NOTES.md), and Eq. (41)
+    density of the hexagonal close packing, ``nu_Delta = pi sqrt(3)/6`` (docs/notes.md), and Eq. (41)
     give ``nu [1 + 2 nu g_Delta(0)] / nu_Delta = 6.9`` with g_Delta from Eq. (42); its root in
     ``(0, nu_Delta)`` (the left side increases from 0 to infinity) is found with Brent's method.
 
@@ -212,3 +215,19 @@ def wall_layer_transition_fraction(pressure_ratio: float = TRANSITION_PRESSURE_R
         return nu * (1.0 + 2.0 * nu * float(disk_contact_value(nu))) / NU_HEXAGONAL - pressure_ratio
 
     return float(brentq(excess, 0.0, NU_HEXAGONAL, xtol=1e-14, rtol=1e-14))
+
+
+# ---- the Maxwellian in the histogram coordinates of IV.B ------------------------------------
+def maxwellian(ux, uy, uz):
+    """phi of Eq. (32) for a Maxwellian: (3/2pi)^(3/2) e^(-3u^2/2), u = C/sqrt(3T) (it integrates
+    to one over the dimensionless velocity space, Eq. (33))."""
+    u2 = np.asarray(ux) ** 2 + np.asarray(uy) ** 2 + np.asarray(uz) ** 2
+    return (1.5 / np.pi) ** 1.5 * np.exp(-1.5 * u2)
+
+
+def flux_maxwellian(ux, uy, uz):
+    """phi of Eq. (32) for the velocities of spheres hitting a wall out of a Maxwellian (the
+    flux-weighted one, c_y < 0 side): (9/2pi)|u_y| e^(-3u^2/2), u = C/sqrt(3T) (the outgoing one
+    of an elastic, smooth wall is its mirror image)."""
+    u2 = np.asarray(ux) ** 2 + np.asarray(uy) ** 2 + np.asarray(uz) ** 2
+    return 9.0 / (2.0 * np.pi) * np.abs(uy) * np.exp(-1.5 * u2)
