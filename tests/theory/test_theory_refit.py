@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from granwall.theory import fits as F
+from granwall.theory import refit as R
 from granwall.theory import jenkins as J
 from granwall.theory.refit import LARGE_SLIP, SMALL_SLIP, large_slip_rows
 
@@ -61,7 +62,7 @@ def _assert_pulls_below(res, limit=3.0):
 
 class TestStressRatio:
     def test_recovers_paper_constants_weighted(self):
-        res = F.refit_stress_ratio(stress_table(seed=0))
+        res = R.refit_stress_ratio(stress_table(seed=0))
         assert res.free == ("a1", "a3", "a2", "a4", "a5") and res.fixed == ()
         assert res.held == {}  # well determined at the solution: nothing held
         assert res.weighted
@@ -81,7 +82,7 @@ class TestStressRatio:
 
     def test_recovers_paper_constants_unweighted(self):
         t = stress_table(seed=1, weighted=False, sigma=0.005)
-        res = F.refit_stress_ratio(t)
+        res = R.refit_stress_ratio(t)
         assert not res.weighted
         _assert_pulls_below(res)  # seed 1: pulls 0.49, -1.71, 0.98, -0.51, 1.40
         # unweighted: chi2/dof estimates the noise variance; this seed's noise has a sample
@@ -92,7 +93,7 @@ class TestStressRatio:
 
     def test_standard_errors_have_unit_pulls(self):
         # 40 seeds: the sample std of unit-normal pulls is 1 +- 0.11, the mean 0 +- 0.16
-        pulls = np.array([list(F.refit_stress_ratio(stress_table(s)).pulls().values())
+        pulls = np.array([list(R.refit_stress_ratio(stress_table(s)).pulls().values())
                           for s in range(40)])  # fmt: skip
         assert np.all(np.abs(pulls.mean(axis=0)) < 0.5)
         assert np.all((pulls.std(axis=0) > 0.65) & (pulls.std(axis=0) < 1.35))
@@ -100,7 +101,7 @@ class TestStressRatio:
     def test_degenerate_table_keeps_paper_values(self):
         # one e, beta0 = 0 only: a2 (only a1 exp(-a2(1-e)) is seen), a4 and a5 (ln(1+beta0) = 0)
         # cannot be determined and keep the paper's values
-        res = F.refit_stress_ratio(stress_table(seed=2, e=(0.9,), beta0=(0.0,)))
+        res = R.refit_stress_ratio(stress_table(seed=2, e=(0.9,), beta0=(0.0,)))
         assert res.free == ("a1", "a3")
         assert res.fixed == ("a2", "a4", "a5")
         for k in res.fixed:
@@ -109,41 +110,41 @@ class TestStressRatio:
 
     def test_infinite_friction_only(self):
         # mu = inf: 1 - exp(-a3 mu) = 1 and a' = a4, so a3 and a5 are undetermined
-        res = F.refit_stress_ratio(stress_table(seed=3, mu=(np.inf,)))
+        res = R.refit_stress_ratio(stress_table(seed=3, mu=(np.inf,)))
         assert res.free == ("a1", "a2", "a4")
         _assert_pulls_below(res)
 
     def test_explicit_free(self):
-        res = F.refit_stress_ratio(stress_table(seed=4), free=["a1"])
+        res = R.refit_stress_ratio(stress_table(seed=4), free=["a1"])
         assert res.free == ("a1",) and res.dof == 479
         with pytest.raises(KeyError):
-            F.refit_stress_ratio(stress_table(seed=4), free=["b1"])
+            R.refit_stress_ratio(stress_table(seed=4), free=["b1"])
 
     def test_nan_rows_ignored_and_bad_errors_unweighted(self):
         t = stress_table(seed=5)
         t["S_over_N"][:10] = np.nan
         t["S_over_N_err"][20] = 0.0
         with pytest.warns(RuntimeWarning, match="unweighted"):
-            res = F.refit_stress_ratio(t)
+            res = R.refit_stress_ratio(t)
         assert not res.weighted
         assert np.all(np.isnan(res.residuals[:10])) and res.used.sum() == 470
 
     def test_dataframe_input(self):
         pd = pytest.importorskip("pandas")
-        res = F.refit_stress_ratio(pd.DataFrame(stress_table(seed=0)))
-        ref = F.refit_stress_ratio(stress_table(seed=0))
+        res = R.refit_stress_ratio(pd.DataFrame(stress_table(seed=0)))
+        ref = R.refit_stress_ratio(stress_table(seed=0))
         assert res.constants == ref.constants
 
     def test_missing_column(self):
         t = stress_table(seed=0)
         del t["beta0"]
         with pytest.raises(KeyError, match="beta0"):
-            F.refit_stress_ratio(t)
+            R.refit_stress_ratio(t)
 
 
 class TestFlux:
     def test_recovers_paper_constants(self):
-        res = F.refit_flux(flux_table(seed=0))
+        res = R.refit_flux(flux_table(seed=0))
         assert set(res.free) == set(F.SMALL_SLIP_FLUX_CONSTANTS + F.LARGE_SLIP_FLUX_CONSTANTS)
         assert res.held == {}
         _assert_pulls_below(res)  # seed 0: largest |pull| 1.09 (b4)
@@ -156,7 +157,7 @@ class TestFlux:
 
     def test_regime_split_default(self):
         t = flux_table(seed=0)
-        res = F.refit_flux(t)
+        res = R.refit_flux(t)
         m0 = J.mu0_bar(t["e"], np.where(np.isinf(t["mu"]), 0, t["mu"]), t["beta0"])
         expect = np.isfinite(t["mu"]) & (t["r"] >= np.sqrt(1 + m0**2))
         np.testing.assert_array_equal(res.regime == LARGE_SLIP, expect)
@@ -170,14 +171,14 @@ class TestFlux:
         assert np.array_equal(large_slip_rows(t), np.isfinite(t["mu"]) & (t["r"] > 3.0))
 
     def test_standard_errors_have_unit_pulls(self):
-        pulls = np.array([list(F.refit_flux(flux_table(s)).pulls().values()) for s in range(40)])
+        pulls = np.array([list(R.refit_flux(flux_table(s)).pulls().values()) for s in range(40)])
         assert np.all(np.abs(pulls.mean(axis=0)) < 0.5)
         assert np.all((pulls.std(axis=0) > 0.65) & (pulls.std(axis=0) < 1.35))
 
     def test_small_slip_only(self):
         # mu = inf only: no plateau, d1..d3 keep the paper's values; exp(-b3 mu), exp(-B5 mu) = 0
         # so b3, b7, b8 drop out; B4 is quadratic in (1 - e) with 4 values of e: b4, b5, b6 fitted
-        res = F.refit_flux(flux_table(seed=6, mu=(np.inf,)))
+        res = R.refit_flux(flux_table(seed=6, mu=(np.inf,)))
         assert set(res.parts) == {SMALL_SLIP}
         assert set(res.free) == {"b1", "b2", "b4", "b5", "b6"}
         assert {"b3", "b7", "b8", "d1", "d2", "d3"} <= set(res.fixed)
@@ -193,6 +194,6 @@ class TestFlux:
         t["Q_over_N_sqrt3T"] += 0.01 * rng.normal(size=t["r"].size)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            res = F.refit_flux(t, r_split=np.inf)
+            res = R.refit_flux(t, r_split=np.inf)
         assert abs(res.constants.b1 - 3 / 14) < 3 * res.stderr["b1"]
         assert abs(res.pulls()["b1"]) > 20  # far from the paper's 0.02

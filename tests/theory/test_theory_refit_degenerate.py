@@ -20,6 +20,7 @@ import pytest
 
 from granwall.refit import report
 from granwall.theory import fits as F
+from granwall.theory import refit as R
 from granwall.theory.refit import SMALL_SLIP, variance_inflation
 
 from test_theory_refit import _grid, stress_table
@@ -66,7 +67,7 @@ class TestStressRatio:
     @pytest.mark.parametrize("seed", [1, 3])  # 1: the fit runs off to the bound; 3: it stays
     def test_a5_is_held_and_the_rest_fits(self, seed):
         t, truth = _linear_stress(seed)
-        res = F.refit_stress_ratio(t)
+        res = R.refit_stress_ratio(t)
         assert res.free == ("a1", "a3", "a2", "a4")
         assert list(res.held) == ["a5"] and "a5" in res.fixed
         assert "with a4" in res.held["a5"] and "degenerate" in res.held["a5"]
@@ -82,7 +83,7 @@ class TestStressRatio:
     def test_the_free_fit_is_degenerate(self):
         # what the refit guards against: the free fit's a4, a5 correlate beyond 0.999
         t, _ = _linear_stress(3)
-        free = F.refit_stress_ratio(t, max_correlation=1.0, max_factor=None)
+        free = R.refit_stress_ratio(t, max_correlation=1.0, max_factor=None)
         assert free.held == {} and "a5" in free.free
         i, j = free.free.index("a4"), free.free.index("a5")
         assert free.correlation[i, j] < -0.999
@@ -91,7 +92,7 @@ class TestStressRatio:
     def test_run_away_alone_holds_the_runaway(self):
         # correlation test off: the fit is stopped when a4 passes 100 x 2.068 and a4 is held
         t, _ = _linear_stress(1)
-        res = F.refit_stress_ratio(t, max_correlation=1.0)
+        res = R.refit_stress_ratio(t, max_correlation=1.0)
         assert list(res.held) == ["a4"] and "ran away" in res.held["a4"]
         assert res.constants.a4 == F.PAPER.a4
         assert "a5" in res.free and 0.5 < res.constants.a5 < 2  # a4 a5 ~ 1.91 again
@@ -99,7 +100,7 @@ class TestStressRatio:
     def test_explicit_free_is_fitted_with_a_warning(self):
         t, _ = _linear_stress(3)
         with pytest.warns(RuntimeWarning, match="free="):
-            res = F.refit_stress_ratio(t, free=F.STRESS_RATIO_CONSTANTS)
+            res = R.refit_stress_ratio(t, free=F.STRESS_RATIO_CONSTANTS)
         assert res.held == {} and set(res.free) == set(F.STRESS_RATIO_CONSTANTS)
 
 
@@ -108,7 +109,7 @@ class TestFlux:
         t, truth = _linear_flux(1)
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # the refit converges once b3 is held
-            res = F.refit_flux(t, r_split=np.inf)
+            res = R.refit_flux(t, r_split=np.inf)
         assert set(res.parts) == {SMALL_SLIP}
         small = res.parts[SMALL_SLIP]
         assert list(res.held) == ["b3"] and list(small.held) == ["b3"]
@@ -122,8 +123,8 @@ class TestFlux:
     def test_cli_report_names_the_held_constants(self):
         t, _ = _linear_stress(3)
         t["Q_over_N_sqrt3T"] = F.flux_small_slip(t["r"], t["e"], t["mu"], constants=LINEAR)
-        stress = F.refit_stress_ratio(t)
-        flux = F.refit_flux(t, r_split=np.inf)
+        stress = R.refit_stress_ratio(t)
+        flux = R.refit_flux(t, r_split=np.inf)
         text = report(stress, flux, len(t["r"]))
         assert "a5        (held)" in text and "b3        (held)" in text
         assert "  a5: degenerate at the fit" in text and "  b3: degenerate at the fit" in text
@@ -132,5 +133,5 @@ class TestFlux:
 
 def test_paper_constants_on_the_test_grid_hold_nothing():
     # with mu = inf in the table a' = a4 there, and a4, a5 separate: nothing is held
-    res = F.refit_stress_ratio(stress_table(seed=2))
+    res = R.refit_stress_ratio(stress_table(seed=2))
     assert res.held == {} and len(res.free) == 5

@@ -4,15 +4,15 @@ Pure, vectorised numpy/scipy functions, independent of the simulation:
 
 - :mod:`~granwall.theory.jenkins` -- Jenkins' no-sliding and all-sliding limits, Eqs. (19)-(24),
   (43)-(46);
-- :mod:`~granwall.theory.fits` -- the paper's empirical fits, Eqs. (25)-(29), their constants
-  :data:`~granwall.theory.fits.PAPER`, and the refits to simulation tables
-  (implemented in :mod:`~granwall.theory.refit`);
+- :mod:`~granwall.theory.fits` -- the paper's empirical fits, Eqs. (25)-(29), and their constants
+  :data:`~granwall.theory.fits.PAPER`;
+- :mod:`~granwall.theory.refit` -- the refits of those constants to simulation tables;
 - :mod:`~granwall.theory.hab` -- exact Percus-Yevick g11 and the HAB wall distribution g12,
   Eqs. (34)-(36);
 - :mod:`~granwall.theory.kinetic` -- collision integral at the wall and the 2-D transition of
   the wall layer, Eqs. (37)-(42);
-- :mod:`~granwall.theory.table` -- every prediction for one wall as a table, and the
-  ``granwall theory`` command.
+- :mod:`~granwall.theory.table` -- every prediction for one wall as a table (printed by
+  ``granwall theory``).
 """
 from granwall.theory import fits, hab, jenkins, kinetic, refit, table
 

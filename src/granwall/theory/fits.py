@@ -25,8 +25,8 @@ simulations with ``0.5 <= e <= 1``, ``0.1 <= mu <= 0.4`` and ``0 <= beta0 <= 0.6
 The paper's constants are :data:`PAPER`. ``b1 = 0.02`` is kept as printed, although Jenkins' limit
 it is compared with is ``3/14 = 0.214`` (NOTES.md, III.A); the refit tells what the data want.
 
-The refits (:func:`refit_stress_ratio`, :func:`refit_flux`) live in
-:mod:`granwall.theory.refit` and are re-exported here.
+The refits to a table of simulations (``refit_stress_ratio``, ``refit_flux``) live in
+:mod:`granwall.theory.refit`, which imports the forms above (never the other way round).
 """
 from __future__ import annotations
 
@@ -47,9 +47,6 @@ __all__ = [
     "stress_ratio",
     "flux_small_slip",
     "flux_large_slip",
-    "RefitResult",
-    "refit_stress_ratio",
-    "refit_flux",
 ]
 
 
@@ -223,20 +220,3 @@ def flux_large_slip(e, mu, constants: Constants = PAPER):
     with np.errstate(invalid="ignore"):
         out = c.d1 * (1.0 + e) * mu**2 + c.d2 * (1.0 - e) * mu - c.d3 * (1.0 - e)
     return result(np.where(np.isinf(mu), np.inf, out))
-
-
-_REFIT_NAMES = ("RefitResult", "refit_stress_ratio", "refit_flux")
-
-
-def __getattr__(name: str):
-    # The refits (granwall.theory.refit) import the forms above; resolving their names lazily
-    # (PEP 562) keeps the import graph acyclic whichever module is imported first.
-    if name in _REFIT_NAMES:
-        from granwall.theory import refit
-
-        return getattr(refit, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_REFIT_NAMES))
