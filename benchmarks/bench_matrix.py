@@ -60,8 +60,8 @@ def main(argv=None) -> int:
         print(f"r from {df['r'].min():.3g} to {df['r'].max():.3g}")
     print(f"results in {out}/")
     if args.refit and len(df):
-        from granwall.refit import main as refit_main
-        refit_main(out / "results.parquet", plot_path=out / "refit.png")
+        from granwall.cli import main as cli_main
+        cli_main(["refit", str(out / "results.parquet"), "--plot", str(out / "refit.png")])
     return 0 if rep.ok else 1
 
 

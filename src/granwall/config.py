@@ -23,8 +23,38 @@ class ConfigError(ValueError):
     """A configuration that cannot be run; the message names each bad field and its allowed range."""
 
 
+#: the only string a number field accepts: "inf" (JSON has no infinity, so every file granwall
+#: writes spells mu = inf that way, and must read back); "+inf" and "infinity" mean the same
+INF_STRINGS = ("inf", "+inf", "infinity", "+infinity")
+
+
+def _numeric_kind(annotation) -> type | None:
+    """float or int for a number field (Optional included), None for anything else."""
+    if annotation in (float, int):
+        return annotation
+    args = [a for a in getattr(annotation, "__args__", ()) if a is not type(None)]
+    return args[0] if len(args) == 1 and args[0] in (float, int) else None
+
+
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=False)
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _strict_numbers(cls, v, info):
+        """Numbers must be TOML numbers: a boolean is refused (pydantic would read true as 1),
+        and so is a string, except "inf" for a float field (see INF_STRINGS)."""
+        kind = _numeric_kind(cls.model_fields[info.field_name].annotation)
+        if kind is None or v is None:
+            return v
+        if isinstance(v, bool):
+            raise ValueError("must be a number, not a boolean")
+        if isinstance(v, str):
+            if kind is float and v.strip().lower() in INF_STRINGS:
+                return math.inf
+            raise ValueError("must be a number, not a string" +
+                             (' (the one string allowed is "inf")' if kind is float else ""))
+        return v
 
 
 class Material(_Section):
@@ -184,10 +214,13 @@ def _format_errors(err: ValidationError) -> str:
             msg = "unknown key (check the spelling; see granwall.config for the fields)"
         field_desc = _describe(item["loc"])
         got = item.get("input")
-        got_txt = "" if item["type"] == "extra_forbidden" else f" (got {got!r})"
+        got_txt = ("" if item["type"] == "extra_forbidden" or not item["loc"]
+                   else f" (got {got!r})")
         desc = f"; allowed: {field_desc}" if field_desc else ""
-        lines.append(f"{loc or 'config'}: {msg}{got_txt}{desc}")
-    return "invalid configuration:\n  " + "\n  ".join(lines)
+        msg = msg.replace("Value error, ", "")
+        lines.append(f"{loc or 'config'}: {msg}{got_txt[:-1] if got_txt else ' ('}{desc})"
+                     if got_txt or desc else f"{loc or 'config'}: {msg}")
+    return "; ".join(lines)
 
 
 def _describe(loc: tuple) -> str:
@@ -245,12 +278,17 @@ def load(path: str | Path | None = None, overrides: list[str] | None = None,
     data: dict[str, Any] = {}
     if path is not None:
         p = Path(path)
+        if p.is_dir():
+            raise ConfigError(f"config {p}: is a folder (a TOML config file)")
         if not p.is_file():
-            raise ConfigError(f"config file {str(p)!r} does not exist")
+            raise ConfigError(f"config file {str(p)!r} does not exist (a TOML config file)")
         try:
             data = tomllib.loads(p.read_text())
         except tomllib.TOMLDecodeError as err:
             raise ConfigError(f"{p}: not valid TOML: {err}") from None
+        except (OSError, UnicodeDecodeError) as err:
+            raise ConfigError(f"config {p}: cannot be read ({type(err).__name__}: {err}) (a "
+                              "readable TOML text file)") from None
     data = apply_overrides(data, overrides or [])
     if seed is not None:
         data.setdefault("run", {})

@@ -1,4 +1,5 @@
-"""``granwall refit TABLE``: the paper's constants refitted to a table of simulations.
+"""The paper's constants refitted to a table of simulations (``granwall refit TABLE``,
+:mod:`granwall.commands.refit`).
 
 Reads a results table (``results.parquet`` / ``results.csv`` of a sweep, or ``series.csv``),
 fits Eqs. (25)-(27) (a1..a5) and Eqs. (28)-(29) (b1..b8, d1..d3) with
@@ -26,7 +27,7 @@ def load_table(path):
     import pandas as pd
     p = Path(path)
     if not p.is_file():
-        raise FileNotFoundError(f"{p}: no such table")
+        raise ConfigError(f"{p}: no such table (a results.csv or results.parquet)")
     if p.suffix == ".parquet":
         df = pd.read_parquet(p)
     elif p.suffix in (".csv", ".txt"):
@@ -51,12 +52,12 @@ def refit_table(df, r_split: Optional[float] = None, weighted: bool = True):
 
     ``weighted=False`` ignores the ``_err`` columns (plain least squares).
     """
-    from .theory import fits
+    from .theory.refit import refit_flux, refit_stress_ratio
     table = df if weighted else df.drop(columns=[c for c in ("S_over_N_err",
                                                              "Q_over_N_sqrt3T_err")
                                                  if c in df.columns])
-    stress = fits.refit_stress_ratio(table)
-    flux = fits.refit_flux(table, r_split=r_split)
+    stress = refit_stress_ratio(table)
+    flux = refit_flux(table, r_split=r_split)
     return stress, flux
 
 
@@ -136,13 +137,3 @@ def plot(df, stress, flux, path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
-
-
-def main(table, plot_path=None, r_split=None, unweighted: bool = False) -> int:
-    df = load_table(table)
-    stress, flux = refit_table(df, r_split=r_split, weighted=not unweighted)
-    print(report(stress, flux, len(df)))
-    path = Path(plot_path) if plot_path else Path(table).with_name(Path(table).stem + "_refit.png")
-    plot(df, stress, flux, path)
-    print(f"figure: {path}")
-    return 0

@@ -49,6 +49,8 @@ FAILED_FILE = "failed.json"
 
 #: fields a series may vary
 SERIES_VARIABLES = ("flow.shear", "flow.gravity")
+#: most points one series may have
+MAX_POINTS = 10_000
 #: summary keys that measure the computer, not the flow: left out of equality checks
 TIMING_KEYS = ("elapsed_s", "collisions_per_s", "sphere_collisions_per_s")
 
@@ -66,8 +68,8 @@ def parse_values(text: str | Sequence[float]) -> list[float]:
         except ValueError:
             raise ConfigError(f"series values {text!r}: expected start:stop:count, e.g. "
                               "0.2:4.0:12") from None
-        if count < 1:
-            raise ConfigError(f"series values {text!r}: count must be >= 1")
+        if not 1 <= count <= MAX_POINTS:
+            raise ConfigError(f"series values {text!r}: count must be 1 .. {MAX_POINTS}")
         values = [float(v) for v in np.linspace(start, stop, count)] if count > 1 else [start]
     else:
         try:
@@ -77,6 +79,8 @@ def parse_values(text: str | Sequence[float]) -> list[float]:
                               "comma-separated list of numbers") from None
     if not values or not all(math.isfinite(v) for v in values):
         raise ConfigError(f"series values {text!r}: need at least one finite number")
+    if len(values) > MAX_POINTS:
+        raise ConfigError(f"series values: {len(values)} values, more than {MAX_POINTS}")
     return values
 
 
@@ -211,17 +215,30 @@ def plan_point(base: dict, out, *, index: int = 0, group: int = 0,
                      inputs=dict(inputs or {}))
 
 
-def prepare(spec: PointSpec) -> None:
-    """Write ``point.json`` (refusing a folder that holds a different point)."""
+def check_prepared(spec: PointSpec) -> bool:
+    """Whether ``spec``'s folder already holds this point; raises :class:`ConfigError` when it
+    holds another (or an unreadable ``point.json``), writing nothing."""
     folder = Path(spec.folder)
     path = folder / POINT_FILE
-    if path.is_file():
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"{folder}: is a file (a point folder is needed there)")
+    if not path.is_file():
+        return False
+    try:
         old = PointSpec.from_dict(read_json(path))
-        if not old.same_as(spec):
-            raise ConfigError(f"{folder} holds a different point (its {POINT_FILE} differs): "
-                              "choose another output folder or delete it")
-        return
-    write_json(path, spec.to_dict())
+    except (OSError, ValueError, TypeError, AttributeError) as err:
+        raise ConfigError(f"{path}: unreadable ({type(err).__name__}: {err}) (choose another "
+                          "output folder or delete it)") from None
+    if not old.same_as(spec):
+        raise ConfigError(f"{folder} holds a different point (its {POINT_FILE} differs): "
+                          "choose another output folder or delete it")
+    return True
+
+
+def prepare(spec: PointSpec) -> None:
+    """Write ``point.json`` (refusing a folder that holds a different point)."""
+    if not check_prepared(spec):
+        write_json(Path(spec.folder) / POINT_FILE, spec.to_dict())
 
 
 def is_done(folder) -> bool:
@@ -299,9 +316,13 @@ def _run_point(spec: PointSpec, folder: Path) -> dict:
     write_json(folder / RUNNING_FILE, {"host": socket.gethostname(), "pid": os.getpid(),
                                        "start": started,
                                        "start_text": time.strftime("%Y-%m-%d %H:%M:%S")})
+    from .interrupts import Interrupted
     try:
         with _local_dask():
             summary = _run_case(spec, folder)
+    except Interrupted:  # stopped on request, its checkpoint written: not a failure
+        _unlink(folder / RUNNING_FILE)
+        raise
     except BaseException as err:
         write_json(folder / FAILED_FILE, {
             "error": f"{type(err).__name__}: {err}", "traceback": traceback.format_exc(),
@@ -398,6 +419,17 @@ def write_tables(df, out, stem: str, netcdf: bool = True) -> list[Path]:
 
 
 # ---------------------------------------------------------------------------------- series
+def check_series(base: RunConfig | dict, variable: str, values: Sequence[float],
+                 out) -> list[PointSpec]:
+    """The points of a series, every one validated and none clashing with a folder of another
+    series in ``out``; writes nothing (raises :class:`ConfigError`)."""
+    base_dict = base.to_dict() if isinstance(base, RunConfig) else base
+    specs = plan_series(base_dict, variable, values, out)
+    for s in specs:
+        check_prepared(s)
+    return specs
+
+
 def run_series(base: RunConfig | dict, variable: str, values: Sequence[float], out, *,
                progress: Optional[Callable[[int, int], None]] = None,
                progress_bar: bool = False):
@@ -406,14 +438,14 @@ def run_series(base: RunConfig | dict, variable: str, values: Sequence[float], o
     Points already done in ``out`` (an interrupted series run again) are skipped. Writes
     ``series.csv`` and ``series.nc`` in ``out``.
     """
-    base_dict = base.to_dict() if isinstance(base, RunConfig) else base
-    specs = plan_series(base_dict, variable, values, out)
+    specs = check_series(base, variable, values, out)
     for s in specs:
         prepare(s)
     bar = None
     if progress_bar:
         from tqdm import tqdm
         bar = tqdm(total=len(specs), unit="point", dynamic_ncols=True)
+    from .interrupts import Interrupted
     try:
         for k, s in enumerate(specs):
             run_point(s)
@@ -421,6 +453,9 @@ def run_series(base: RunConfig | dict, variable: str, values: Sequence[float], o
                 bar.update(1)
             if progress is not None:
                 progress(k + 1, len(specs))
+    except Interrupted:  # keep the table of the points done, then stop
+        write_tables(collect(specs), out, "series")
+        raise
     finally:
         if bar is not None:
             bar.close()

@@ -1,5 +1,5 @@
-"""``granwall show DIR``: the summary of a finished run as a table, and PNG plots of its profiles
-(Figs. 25, 26, 31) and impact histograms (Figs. 22, 23) saved beside the data.
+"""The summary of a finished run as a table, and PNG plots of its profiles (Figs. 25, 26, 31) and
+impact histograms (Figs. 22, 23); the command is :mod:`granwall.commands.show`.
 
 Everything is read from the files a run writes (summary.json, profiles.nc, histograms.nc), so a
 run folder can be shown on any machine, long after the run.
@@ -10,51 +10,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-
-from .io import read_json
-
-#: (key, meaning) rows of the table, by section; a key missing from the summary is skipped
-TABLE = [
-    ("Wall fluxes (II.E)", [
-        ("r", "normalized slip g0/sqrt(3T), Eq. (14)"),
-        ("S_over_N", "dynamic friction S/N"),
-        ("Q_over_N_sqrt3T", "normalized energy flux, Eq. (17)"),
-        ("D_over_N_sqrt3T", "normalized dissipation, Fig. 32"),
-        ("N", "normal stress [m T0/sigma^3]"),
-        ("S", "shear stress [m T0/sigma^3]"),
-        ("D", "dissipation [m T0^1.5/sigma^3]"),
-        ("T", "translational temperature, wall strip [T0]"),
-        ("tau", "rotational temperature, wall strip [T0]"),
-        ("sliding_fraction", "fraction of wall impacts that slide"),
-        ("impact_rate", "wall impacts per unit area and time"),
-    ]),
-    ("Near the wall (IV)", [
-        ("T_wall", "T of the wall strip, spheres inside the wall left out [T0]"),
-        ("tau_over_T", "tau/T at the wall, Fig. 21"),
-        ("nu_center_contact", "center-averaged nu, strip holding sigma/2"),
-        ("nu_center_contact_fit", "center-averaged nu extrapolated to y = sigma/2"),
-        ("nu_mass_contact", "mass-averaged nu, strip holding sigma/2"),
-        ("Cy2_incoming", "<=C_y^- C_y^-=> of Eq. (37) [T0]"),
-        ("eta", "relative normal stress N/rho_p(1+e)<=C_y^-C_y^-=>, Fig. 28"),
-        ("Xi_norm", "impact flux Xi sigma^3/sqrt(T), Eq. (39), Fig. 30"),
-        ("spin_wall_norm", "|<omega_z>_0| (sigma/2)/sqrt(3T), Fig. 12"),
-        ("CxCy_over_trCC", "<C_x C_y>/tr<CC> at the wall, Fig. 24"),
-        ("CyCy_over_trCC", "<C_y C_y>/tr<CC> at the wall"),
-        ("OxOx_over_trOO", "<Omega_x^2>/tr<Omega Omega>, Fig. 24"),
-        ("OyOy_over_trOO", "<Omega_y^2>/tr<Omega Omega>"),
-        ("OzOz_over_trOO", "<Omega_z^2>/tr<Omega Omega>"),
-        ("y_center_peak", "first peak of <=nu=>: position [sigma], Fig. 26(b)"),
-        ("nu_center_peak", "first peak of <=nu=>: height"),
-        ("y_mass_peak", "first peak of <nu>: position [sigma], Fig. 26(a)"),
-        ("nu_mass_peak", "first peak of <nu>: height"),
-    ]),
-    ("Impact histograms (IV.B)", [
-        ("histogram_impacts_used", "impacts binned, N_c"),
-        ("histogram_inside_before", "fraction of incoming velocities in the 41^3 box"),
-        ("histogram_inside_after", "fraction of outgoing velocities in the 41^3 box"),
-        ("Cy_mean_incoming_norm", "mean incoming C_y/sqrt(3T), Fig. 23"),
-    ]),
-]
 
 
 def _fmt(v) -> str:
@@ -68,17 +23,20 @@ def _fmt(v) -> str:
 
 
 def summary_table(summary: dict) -> str:
-    """The main keys of a summary.json with their standard errors, as a text table."""
+    """The main keys of a summary.json with their standard errors, as a text table: the rows of
+    :data:`granwall.summary_keys.SHOW_TABLE` by section; a key missing from the summary is
+    skipped."""
+    from .summary_keys import SECTIONS, SHOW_TABLE, label, lookup
     lines = []
-    for title, rows in TABLE:
-        present = [(k, m) for k, m in rows if k in summary]
+    for title in SECTIONS:
+        present = [k for k in SHOW_TABLE if lookup(k).section == title and k in summary]
         if not present:
             continue
         lines.append(title)
         lines.append(f"  {'quantity':<23}{'value':>12}  {'std. error':>11}  meaning")
-        for key, meaning in present:
+        for key in present:
             err = summary.get(key + "_err", "")
-            lines.append(f"  {key:<23}{_fmt(summary[key]):>12}  {_fmt(err):>11}  {meaning}")
+            lines.append(f"  {key:<23}{_fmt(summary[key]):>12}  {_fmt(err):>11}  {label(key)}")
     facts = []
     if "n_particles" in summary:
         facts.append(f"{summary['n_particles']} spheres")
@@ -285,31 +243,3 @@ def plot_histograms(ds, path) -> Path:
                  rf"$T_0$, $\tau$ = {ds.attrs.get('tau', math.nan):.4g} $T_0$; bins "
                  r"$\lambda_a = s_a/10$; error bars: counting noise")
     return _save(fig, path)
-
-
-def show(run_dir, plot: bool = False, plot_dir=None, out=print) -> int:
-    """Print the table of ``run_dir/summary.json``; with ``plot``, save the PNGs (beside the data
-    unless ``plot_dir`` is given) and print their paths. Returns a process exit code."""
-    run_dir = Path(run_dir)
-    path = run_dir / "summary.json"
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: no summary (is {run_dir} a finished run folder?)")
-    out(summary_table(read_json(path)))
-    if not plot:
-        return 0
-    import xarray as xr
-
-    target = Path(plot_dir) if plot_dir is not None else run_dir
-    target.mkdir(parents=True, exist_ok=True)
-    made = []
-    if (run_dir / "profiles.nc").is_file():
-        with xr.open_dataset(run_dir / "profiles.nc") as ds:
-            made.append(plot_profiles(ds.load(), target / "profiles.png"))
-    if (run_dir / "histograms.nc").is_file():
-        with xr.open_dataset(run_dir / "histograms.nc") as ds:
-            made.append(plot_histograms(ds.load(), target / "histograms.png"))
-    if not made:
-        out(f"no profiles.nc or histograms.nc in {run_dir}: nothing to plot")
-    for p in made:
-        out(f"plot: {p}")
-    return 0

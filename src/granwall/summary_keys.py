@@ -68,7 +68,7 @@ def _k(key, meaning, units, equation="", section=WALL, has_error=True) -> Summar
 KEYS: tuple[SummaryKey, ...] = (
     # ---- granwall.measure.wall.WallFluxes: bottom-wall statistics, jackknife errors
     _k("r", "normalized slip g0/sqrt(3T)", "1", "Eq. (14)"),
-    _k("S_over_N", "dynamic friction S/N", "1", "Eq. (25)"),
+    _k("S_over_N", "dynamic friction S/N", "1"),
     _k("Q_over_N_sqrt3T", "normalized energy flux", "1", "Eq. (17)"),
     _k("D_over_N_sqrt3T", "normalized dissipation, Fig. 32", "1", "Eqs. (43)-(44)"),
     _k("R", "normalized stress ratio 7(1+e)S/(2(1+beta0)N)", "1", "Eq. (24)"),
@@ -76,8 +76,8 @@ KEYS: tuple[SummaryKey, ...] = (
     _k("S", "shear stress", STRESS, "Eq. (16)"),
     _k("D", "dissipation", FLUX, "Eq. (18)"),
     _k("Q", "flux of fluctuation energy into the flow", FLUX, "Eq. (45)"),
-    _k("T", "translational temperature, wall strip", "T0", "Eq. (12)"),
-    _k("tau", "rotational temperature, wall strip", "T0", "Eq. (12)"),
+    _k("T", "translational temperature, wall strip", "T0", "Eq. (14)"),
+    _k("tau", "rotational temperature, wall strip", "T0"),
     _k("g0", "slip velocity |g0| at the wall", VELOCITY, "Eq. (12)"),
     _k("slip_x", "slip velocity g0_x", VELOCITY, "Eq. (12)"),
     _k("slip_z", "slip velocity g0_z", VELOCITY, "Eq. (12)"),
@@ -166,6 +166,8 @@ KEYS: tuple[SummaryKey, ...] = (
     _k("version", "granwall version that wrote the summary", "", section=PROV,
        has_error=False),
     _k("config", "the resolved run config (a dict)", "", section=PROV, has_error=False),
+    _k("resumed_with", "options changed on --resume (a dict; only when some were)", "",
+       section=PROV, has_error=False),
     _k("jackknife", "leave-one-batch-out estimates of every statistic with an error (a dict)",
        "", section=PROV, has_error=False),
 )
@@ -175,9 +177,10 @@ if len(_BY_KEY) != len(KEYS):  # pragma: no cover - a typo in the table above
     raise RuntimeError("summary_keys: a key is listed twice")
 
 #: keys a run may leave out: the histograms (measure.histogram_impacts = 0) and the jackknife
-#: replicates (written by the protocol once batches exist)
+#: replicates (written by the protocol once batches exist), and what a resume changed
 OPTIONAL = frozenset({"histogram_impacts_used", "histogram_inside_before",
-                      "histogram_inside_after", "Cy_mean_incoming_norm", "jackknife"})
+                      "histogram_inside_after", "Cy_mean_incoming_norm", "jackknife",
+                      "resumed_with"})
 
 #: rows of ``granwall run``'s short table, in order
 RUN_TABLE = ("r", "S_over_N", "Q_over_N_sqrt3T", "N", "S", "D", "T", "tau", "sliding_fraction",

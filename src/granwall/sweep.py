@@ -48,16 +48,19 @@ from pathlib import Path
 from typing import Any, Callable, Optional
 
 from . import config as config_mod
+from . import resources
 from .config import ConfigError
 from .io import _atomic, json_safe, read_json, write_json
 from .series import (DONE_FILE, FAILED_FILE, RUNNING_FILE, SERIES_VARIABLES,
-                     PointSpec, collect, is_done, mark_timed_out, parse_values, plan_point,
-                     plan_series, prepare, run_point, with_value)
+                     PointSpec, check_prepared, collect, is_done, mark_timed_out, parse_values,
+                     plan_point, plan_series, prepare, run_point, with_value)
 
 PLAN_FILE = "plan.json"
 MATRIX_COPY = "matrix.toml"
 POINTS_DIR = "points"
 _TOP_KEYS = {"base", "axes", "zip", "series", "down"}
+#: most points a matrix may have
+MAX_POINTS = 100_000
 
 
 class SweepError(RuntimeError):
@@ -92,12 +95,27 @@ class Matrix:
         return len(self.groups()) * (len(self.axes[self.series]) if self.series else 1)
 
 
-def _axis_values(name: str, raw) -> list:
+def _axis_values(where: str, name: str, raw) -> list:
     if isinstance(raw, str):
-        return parse_values(raw)
+        try:
+            return parse_values(raw)
+        except ConfigError as err:
+            raise ConfigError(f"{where}: axes.{name!r}: {str(err).split(': ', 1)[-1]}") from None
     if isinstance(raw, list) and raw:
+        bad = [v for v in raw if isinstance(v, (list, dict))]
+        if bad:
+            raise ConfigError(f"{where}: axes.{name!r}: {bad[0]!r} is not a value (a list of "
+                              "numbers or strings)")
         return list(raw)
-    raise ConfigError(f"axes.{name!r}: expected a non-empty list or 'start:stop:count'")
+    raise ConfigError(f"{where}: axes.{name!r}: expected a non-empty list or 'start:stop:count'")
+
+
+def _boolean(where: str, data: dict, key: str) -> bool:
+    v = data.get(key, False)
+    if not isinstance(v, bool):
+        raise ConfigError(f"{where}: {key} = {v!r}: must be a TOML boolean (true or false, "
+                          "without quotes)")
+    return v
 
 
 def matrix_from_dict(data: dict, source: str = "") -> Matrix:
@@ -108,43 +126,70 @@ def matrix_from_dict(data: dict, source: str = "") -> Matrix:
         raise ConfigError(f"{where}: unknown top-level keys {sorted(unknown)}; allowed: "
                           f"{sorted(_TOP_KEYS)} (put run settings under [base.run] etc.)")
     base = data.get("base", {})
+    if not isinstance(base, dict):
+        raise ConfigError(f"{where}: base = {base!r}: must be a table of config sections "
+                          "([base.run], [base.wall], ...)")
     raw_axes = data.get("axes", {})
     if not isinstance(raw_axes, dict) or not raw_axes:
-        raise ConfigError(f"{where}: [axes] is missing or empty")
+        raise ConfigError(f"{where}: [axes] is missing or empty (a table of dotted field "
+                          'names, e.g. "wall.mu" = [0.1, 0.2])')
+    zipped, down = _boolean(where, data, "zip"), _boolean(where, data, "down")
+    try:
+        config_mod.from_dict(base)
+    except ConfigError as err:
+        raise ConfigError(f"{where}: [base]: {err}") from None
     axes = {}
+    n_points = 1
     for name, raw in raw_axes.items():
         if isinstance(raw, dict):
             raise ConfigError(f"{where}: axes key {name!r} must be quoted as one dotted name, "
                               f'e.g. "wall.mu" = [0.1, 0.2]')
         if len(name.split(".")) != 2:
             raise ConfigError(f"{where}: axis {name!r}: a field is named section.key")
-        axes[name] = _axis_values(name, raw)
+        axes[name] = _axis_values(where, name, raw)
+        n_points = len(axes[name]) if zipped else n_points * len(axes[name])
+        if n_points > MAX_POINTS:
+            raise ConfigError(f"{where}: the axes make more than {MAX_POINTS} points")
         for v in axes[name]:  # validate every value against the config model
-            config_mod.from_dict(with_value(base, name, v))
+            try:
+                config_mod.from_dict(with_value(base, name, v))
+            except ConfigError as err:
+                raise ConfigError(f"{where}: axes.{name!r} = {v!r}: {err}") from None
     series = data.get("series")
     if series is not None:
-        if series not in SERIES_VARIABLES:
+        if not isinstance(series, str) or series not in SERIES_VARIABLES:
             raise ConfigError(f"{where}: series = {series!r}: choose one of {SERIES_VARIABLES}")
         if series not in axes:
             raise ConfigError(f"{where}: series = {series!r} is not one of the [axes]")
-    m = Matrix(base=base, axes=axes, zip=bool(data.get("zip", False)), series=series,
-               down=bool(data.get("down", False)), source=source)
+    elif down:
+        raise ConfigError(f"{where}: down = true: needs a series axis (series = "
+                          '"flow.shear" or "flow.gravity")')
+    m = Matrix(base=base, axes=axes, zip=zipped, series=series, down=down, source=source)
     if m.zip:
         lengths = {k: len(v) for k, v in axes.items() if k != series}
         if len(set(lengths.values())) > 1:
             raise ConfigError(f"{where}: zip = true needs axes of equal length, got {lengths}")
-    config_mod.from_dict(base)
+    if m.n_points() > MAX_POINTS:
+        raise ConfigError(f"{where}: {m.n_points()} points, more than {MAX_POINTS}")
+    for point in plan(m, "."):  # every point's own config (an axis pair can clash), and size
+        cfg = config_mod.from_dict(point.config)
+        resources.check(cfg, where=f"{where}: point {point.index} ({point.inputs})")
     return m
 
 
 def load_matrix(path) -> Matrix:
     p = Path(path)
+    if p.is_dir():
+        raise ConfigError(f"matrix {p}: is a folder (a TOML matrix file)")
     if not p.is_file():
-        raise ConfigError(f"matrix file {str(p)!r} does not exist")
+        raise ConfigError(f"matrix file {str(p)!r} does not exist (a TOML matrix file)")
     try:
         data = tomllib.loads(p.read_text())
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"{p}: not valid TOML: {err}") from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise ConfigError(f"matrix {p}: cannot be read ({type(err).__name__}: {err}) (a "
+                          "readable TOML text file)") from None
     return matrix_from_dict(data, source=str(p))
 
 
@@ -221,10 +266,19 @@ def local_client(workers: Optional[int] = None):
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     n = workers or os.cpu_count() or 1
-    # the scheduler's HTTP server on any free port: with None it still takes 8787, and a second
-    # cluster on the machine (another sweep, a test) then warns and moves
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=":0")
+    # workers spawned while SIGINT is ignored keep ignoring it (Python installs its Ctrl-C
+    # handler only where SIGINT is not ignored): the terminal's Ctrl-C reaches the whole
+    # process group, and only this process should act on it (it closes the cluster)
+    ignore = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN) if ignore else None
+    try:
+        # the scheduler's HTTP server on any free port: with None it still takes 8787, and a
+        # second cluster on the machine (another sweep, a test) then warns and moves
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=":0")
+    finally:
+        if ignore:
+            signal.signal(signal.SIGINT, old)
     return Client(cluster)
 
 
@@ -249,56 +303,94 @@ def run_sweep(matrix: Matrix, out, *, scheduler: Optional[str] = None, client=No
     on_point : callable(n_completed, spec), optional
         Called in this process each time a point completes.
 
-    Ctrl-C (KeyboardInterrupt) cancels what is queued, writes the table of what is done and
-    re-raises; running the same sweep again continues from there.
+    SIGINT and SIGTERM (see :mod:`granwall.interrupts`) cancel what is queued, close the local
+    cluster, write the table of what is done and raise :class:`~granwall.interrupts.Interrupted`;
+    running the same sweep again continues from there (a point that was running resumes from
+    its last checkpoint). Local workers ignore the terminal's Ctrl-C (only this process acts on
+    it), and while they run, everything written to the process's stderr (dask's logs, the
+    workers' output) goes to ``out/dask.log``; the progress bar and granwall's messages stay on
+    the terminal. Holds the folder's lock (:mod:`granwall.lock`) for the whole sweep.
     """
+    from .interrupts import install
+    from .lock import hold
+
     t0 = time.perf_counter()
     out = Path(out).resolve()  # workers elsewhere (other cwd, other node) need absolute folders
     specs = plan(matrix, out)
-    _write_plan(matrix, specs, out)
-    report = SweepReport(out=out, n_points=len(specs))
-    todo = [s for s in specs if not is_done(s.folder)]
-    report.skipped = len(specs) - len(todo)
-    bar = None
-    if progress_bar:
-        from tqdm import tqdm
-        bar = tqdm(total=len(specs), initial=report.skipped, unit="point", dynamic_ncols=True)
+    for s in specs:  # refuse a folder of another sweep before writing anything
+        check_prepared(s)
+    out.mkdir(parents=True, exist_ok=True)
+    with hold(out, "granwall sweep"), install():
+        _write_plan(matrix, specs, out)
+        report = SweepReport(out=out, n_points=len(specs))
+        todo = [s for s in specs if not is_done(s.folder)]
+        report.skipped = len(specs) - len(todo)
+        quiet = (contextlib.nullcontext() if serial or not todo
+                 else quiet_stderr(out / DASK_LOG))
+        bar = None
+        try:
+            with quiet:
+                if progress_bar:
+                    from tqdm import tqdm
+                    bar = tqdm(total=len(specs), initial=report.skipped, unit="point",
+                               dynamic_ncols=True)
 
-    def completed(spec: PointSpec) -> None:
-        report.completed += 1
-        if bar is not None:
-            bar.update(1)
-        if on_point is not None:
-            on_point(report.completed, spec)
+                def completed(spec: PointSpec) -> None:
+                    report.completed += 1
+                    if bar is not None:
+                        bar.update(1)
+                    if on_point is not None:
+                        on_point(report.completed, spec)
 
-    try:
-        with _sigterm_as_interrupt():
-            _run(todo, report, completed, retries, serial, client, scheduler, workers,
-                 point_timeout)
-    finally:
-        if bar is not None:
-            bar.close()
-        report.table = write_results(specs, out)
-        report.seconds = time.perf_counter() - t0
+                try:
+                    _run(todo, report, completed, retries, serial, client, scheduler, workers,
+                         point_timeout)
+                finally:
+                    if bar is not None:
+                        bar.close()
+        finally:
+            report.table = write_results(specs, out)
+            report.seconds = time.perf_counter() - t0
     return report
 
 
+DASK_LOG = "dask.log"
+
+
 @contextlib.contextmanager
-def _sigterm_as_interrupt():
-    """SIGTERM (a batch system ending the job, ``kill``) stops the sweep like Ctrl-C, so that the
-    local cluster is closed and its worker processes are not left running unparented."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-
-    def handler(signum, frame):
-        raise KeyboardInterrupt("SIGTERM")
-
-    old = signal.signal(signal.SIGTERM, handler)
+def quiet_stderr(log_path):
+    """Send file descriptor 2 (and so every child process's stderr and dask's log handlers) to
+    ``log_path`` for the block, keeping ``sys.stderr`` on the terminal."""
+    import sys
+    try:  # its log handlers bind sys.stderr at import: bind them to the descriptor 2 stream
+        import distributed  # noqa: F401
+    except ImportError:
+        pass
+    sys.stderr.flush()
+    saved = os.dup(2)
+    log = open(log_path, "a")
+    log.write(f"---- {time.strftime('%Y-%m-%d %H:%M:%S')} pid {os.getpid()}\n")
+    log.flush()
+    os.dup2(log.fileno(), 2)
+    old = sys.stderr
+    try:
+        own_fd = old.fileno() == 2
+    except (AttributeError, OSError, ValueError):  # captured (pytest): leave it as it is
+        own_fd = False
+    if own_fd:
+        sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        try:
+            sys.stderr.flush()
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            if own_fd:
+                sys.stderr.close()
+                sys.stderr = old
+            log.close()
 
 
 def _run(todo, report, completed, retries, serial, client, scheduler, workers,
@@ -330,9 +422,18 @@ def _failure(spec: PointSpec, err: BaseException | None) -> str:
     return f"{type(err).__name__}: {err}" if err is not None else "unknown error"
 
 
+def _check_interrupt() -> None:
+    from .interrupts import Interrupted, requested
+    signum = requested()
+    if signum is not None:
+        raise Interrupted(signum)
+
+
 def _run_serial(todo, report: SweepReport, completed, retries: int) -> None:
+    from .interrupts import Interrupted
     broken: set[str] = set()
     for s in todo:
+        _check_interrupt()
         if s.previous is not None and s.previous in broken:
             report.blocked.append(s.index)
             broken.add(s.folder)
@@ -342,7 +443,7 @@ def _run_serial(todo, report: SweepReport, completed, retries: int) -> None:
                 run_point(s)
                 completed(s)
                 break
-            except KeyboardInterrupt:
+            except (KeyboardInterrupt, Interrupted):
                 raise
             except Exception as err:  # noqa: BLE001 - recorded in failed.json, reported
                 if attempt == retries:
@@ -368,7 +469,9 @@ def _run_dask(client, todo, report: SweepReport, completed, retries: int,
     try:
         ac = as_completed(list(futures))
         while pending:
-            batch = ac.next_batch(block=False) if timeout else [next(ac)]
+            # polled, not blocking: a signal only sets a flag (granwall.interrupts)
+            _check_interrupt()
+            batch = ac.next_batch(block=False)
             for f in batch:
                 pending.discard(f)
                 s = futures[f]
@@ -379,9 +482,11 @@ def _run_dask(client, todo, report: SweepReport, completed, retries: int,
                     report.failed.append((s.index, _failure(s, f.exception())))
                 else:
                     report.blocked.append(s.index)
-            if timeout and not batch:
-                _expire_stalled(client, [futures[f] for f in pending], timeout, token, expired)
-                time.sleep(0.25)
+            if not batch:
+                if timeout:
+                    _expire_stalled(client, [futures[f] for f in pending], timeout, token,
+                                    expired)
+                time.sleep(0.1)
     except BaseException:
         client.cancel(list(futures))
         raise

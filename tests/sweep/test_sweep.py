@@ -326,8 +326,10 @@ def test_sigterm_stops_the_cli_sweep_keeps_what_is_done_and_leaves_no_worker(
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-    assert proc.returncode == 130, err
-    assert "interrupted" in err
+    assert proc.returncode == 143, err  # 128 + SIGTERM
+    assert "interrupted by SIGTERM" in err and "resume with: granwall sweep" in err
+    assert len(err.strip().splitlines()) == 1, err  # dask's shutdown noise is in dask.log
+    assert "Traceback" not in err
     done = _done_indices(out)
     assert 1 <= len(done) < 24
     table = pd.read_csv(out / "results.csv")

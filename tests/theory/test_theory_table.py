@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from granwall.theory import fits, hab, jenkins, kinetic
-from granwall.theory.table import COLUMNS, format_prediction_table, main_theory, prediction_table
+from granwall.commands.theory import main_theory
+from granwall.theory.table import COLUMNS, format_prediction_table, prediction_table
 
 
 def test_rows_hold_every_prediction():
@@ -66,5 +67,7 @@ def test_main_theory_errors(capsys):
     with pytest.raises(SystemExit) as exc:
         main_theory(["--r", "1:2:x"])
     assert exc.value.code == 2
-    assert main_theory(["--e", "1.5"]) == 2
+    with pytest.raises(SystemExit) as exc:
+        main_theory(["--e", "1.5"])
+    assert exc.value.code == 2
     assert "restitution" in capsys.readouterr().err

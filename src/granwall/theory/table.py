@@ -3,17 +3,14 @@
 :func:`prediction_table` evaluates, for each normalized slip r, Jenkins' two limits
 (Eqs. 20-24, 43, 44), the paper's fits (Eqs. 25-29) and, when a bulk volume fraction is given,
 the HAB contact value and the collision-integral coefficients (Eqs. 35, 38, 39).
-:func:`format_prediction_table` prints them; :func:`main_theory` is the command-line entry point
-that ``granwall.cli`` delegates to::
+:func:`format_prediction_table` prints them and :func:`json_rows` makes them strict JSON; the
+command (``granwall theory``, :mod:`granwall.commands.theory`) is a thin layer over these::
 
     granwall theory --e 0.9 --mu 0.3 --beta0 0 [--nu 0.3] [--r 0.1:3:12] [--json]
 """
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
 from collections.abc import Sequence
 
 import numpy as np
@@ -25,9 +22,7 @@ __all__ = [
     "COLUMNS",
     "prediction_table",
     "format_prediction_table",
-    "add_theory_arguments",
-    "run_theory",
-    "main_theory",
+    "json_rows",
 ]
 
 #: Row keys of :func:`prediction_table` and their short labels (equation numbers in brackets).
@@ -175,66 +170,9 @@ def _same(a, b) -> bool:
     return a == b or (math.isnan(a) and math.isnan(b))
 
 
-def _json_safe(rows: Sequence[dict]) -> list[dict]:
+def json_rows(rows: Sequence[dict]) -> list[dict]:
     """Strict JSON has no inf or NaN: they become null."""
     return [
         {k: (v if isinstance(v, str) or math.isfinite(v) else None) for k, v in row.items()}
         for row in rows
     ]
-
-
-def _parse_r(text: str) -> np.ndarray:
-    """``start:stop:count`` (linspace), ``start:stop`` (12 points), ``a,b,c`` or one number."""
-    try:
-        if ":" in text:
-            parts = text.split(":")
-            if len(parts) not in (2, 3):
-                raise ValueError
-            count = int(parts[2]) if len(parts) == 3 else 12
-            if count < 1:
-                raise ValueError
-            return np.linspace(float(parts[0]), float(parts[1]), count)
-        return np.array([float(x) for x in text.split(",") if x.strip()])
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"--r must be START:STOP[:COUNT], a comma list or a number, got {text!r}"
-        ) from None
-
-
-def add_theory_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Add the options of ``granwall theory`` to ``parser`` (for a ``cli`` subcommand)."""
-    add = parser.add_argument
-    add("--e", type=float, default=0.9, help="normal restitution of the wall (default 0.9)")
-    add("--mu", type=float, default=0.3, help="wall friction, 'inf' allowed (default 0.3)")
-    add("--beta0", type=float, default=0.0, help="tangential restitution of the wall (default 0)")
-    add("--nu", type=float, default=None,
-        help="bulk volume fraction near the wall (adds Eqs. 35, 38, 39)")
-    add("--r", type=_parse_r, default=_parse_r("0.1:3:12"),
-        help="normalized slips: START:STOP[:COUNT], a comma list or a number (default 0.1:3:12)")
-    add("--json", action="store_true", help="print the rows as JSON (inf and NaN as null)")
-    return parser  # fmt: skip
-
-
-def run_theory(args: argparse.Namespace, out=None) -> int:
-    """Print the prediction table for parsed arguments; return the exit status."""
-    out = sys.stdout if out is None else out
-    try:
-        rows = prediction_table(args.e, args.mu, args.beta0, args.r, nu=args.nu)
-    except ValueError as exc:
-        print(f"granwall theory: error: {exc}", file=sys.stderr)
-        return 2
-    if args.json:
-        print(json.dumps(_json_safe(rows), indent=2, allow_nan=False), file=out)
-    else:
-        print(format_prediction_table(rows), file=out)
-    return 0
-
-
-def main_theory(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``granwall theory``: parse ``argv``, print the table, return the status."""
-    parser = argparse.ArgumentParser(
-        prog="granwall theory",
-        description="Closed-form predictions for a flat frictional wall (Louge 1994, Eqs. 19-46).",
-    )
-    add_theory_arguments(parser)
-    return run_theory(parser.parse_args(argv))
