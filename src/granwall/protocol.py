@@ -15,7 +15,7 @@ import json
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Optional
 
 import numpy as np
 
@@ -23,44 +23,20 @@ from . import __version__
 from . import config as config_mod
 from .config import RunConfig
 from .io import read_npz, write_json, write_npz
-from .measure.histograms import ImpactHistogram
-from .measure.profiles import StripProfiles
-from .measure.wall import WallFluxes
+from .measure import observers_for
+from .engines import make_engine
 from .state import (COUNT_BOTTOM, COUNT_HEMI_HEMI, COUNT_HEMISPHERE, COUNT_SLIDING_BOTTOM,
                     COUNT_SPHERE_SPHERE, COUNT_STEPS, COUNT_TOP_FLAT, State, initial_state)
-from .state import ADAPT_OVERLAP_TOTAL, ADAPT_OVERLAP_TOTAL_COUNT
 
 SUMMARY_FILE = "summary.json"
 CHECKPOINT_FILE = "state.npz"
 
 
-def make_engine(cfg: RunConfig, state: State):
-    """The engine named by ``run.engine``."""
-    if cfg.run.engine == "timestep":
-        from .engines.timestep import TimeStepping
-        return TimeStepping(cfg, state)
-    if cfg.run.engine == "event":
-        from .engines.event import EventDriven
-        return EventDriven(cfg, state)
-    raise config_mod.ConfigError(f"run.engine: unknown engine {cfg.run.engine!r}")
-
-
 def default_observers(cfg: RunConfig) -> list:
-    """The observers of a run: wall fluxes and strip profiles (II.E), impact histograms (IV.B;
-    none when ``measure.histogram_impacts`` is 0), plus any registered in ``OBSERVER_FACTORIES``."""
-    c = cfg.cell
-    obs = [WallFluxes(c.Lx * c.Lz, cfg.run.batches, cfg.measure.strip_width,
-                      (cfg.wall.e, cfg.wall.mu, cfg.wall.beta0)),
-           StripProfiles.from_config(cfg)]
-    if cfg.measure.histogram_impacts > 0:
-        obs.append(ImpactHistogram.from_config(cfg))
-    for factory in OBSERVER_FACTORIES:
-        obs.append(factory(cfg))
-    return obs
-
-
-#: callables cfg -> observer, appended to every run (profiles and histograms register here)
-OBSERVER_FACTORIES: list[Callable] = []
+    """The observers of a run: those of every factory registered with
+    :func:`granwall.measure.register_observer` (wall fluxes, strip profiles and, unless
+    ``measure.histogram_impacts`` is 0, impact histograms, then any a user added)."""
+    return observers_for(cfg)
 
 
 @dataclass
@@ -205,18 +181,16 @@ class CaseRun:
         if self.out is not None:
             write_json(self.out / SUMMARY_FILE, summary)
             for obs in self.observers:
-                writer = getattr(obs, "write", None)
-                if writer is not None:
-                    writer(self.out, self.cfg)
+                obs.write(self.out)
         return summary
 
     def _advance(self, n_impacts: int = 2**62, until: float = float("inf")) -> np.ndarray:
         """Run the engine to ``n_impacts`` wall impacts or time ``until``; keep the books."""
         t0 = time.perf_counter()
-        tc0 = getattr(self.engine, "tc_collisions", 0)
+        tc0 = self.engine.stats()["tc_collisions"]
         impacts = self.engine.advance(n_impacts, until=until)
         self.progress.engine_seconds += time.perf_counter() - t0
-        self.progress.tc_collisions += getattr(self.engine, "tc_collisions", 0) - tc0
+        self.progress.tc_collisions += self.engine.stats()["tc_collisions"] - tc0
         self.progress.impacts += len(impacts)
         return impacts
 
@@ -249,8 +223,7 @@ class CaseRun:
                 obs.start(self.state.time)
             p.counters_at_measure = [int(c) for c in self.state.counters]
             p.collisions_at_measure = total_collisions(self.state.counters)
-            self.state.adapt[ADAPT_OVERLAP_TOTAL] = 0.0
-            self.state.adapt[ADAPT_OVERLAP_TOTAL_COUNT] = 0.0
+            self.engine.begin_measurement()
         nb = self.cfg.run.batches
         while p.realization < self.n_realizations:
             imp = self._advance(until=self.state.time + p.sample_dt)
@@ -272,12 +245,14 @@ class CaseRun:
         s = self.state
         p = self.progress
         out: dict = {}
+        replicas: dict = {}
         for obs in self.observers:
-            out.update(obs.summary() if hasattr(obs, "summary") else obs.result())
+            part = dict(obs.summary())
+            replicas.update(part.pop("jackknife", {}))
+            out.update(part)
         coll = total_collisions(s.counters)
         secs = p.engine_seconds
         c0 = np.array(p.counters_at_measure or [0] * len(s.counters))
-        overlap_n = s.adapt[ADAPT_OVERLAP_TOTAL_COUNT]
         out.update({
             "n_particles": s.n,
             "n_hemispheres": s.n_hemispheres,
@@ -299,9 +274,7 @@ class CaseRun:
             "tc_fraction": p.tc_collisions / max(sphere_collisions(s.counters), 1),
             "time": s.time,
             "dt": float(s.clock[1]),
-            # the event engine never overlaps: its mean overlap is 0, not undefined
-            "mean_overlap": (float(s.adapt[ADAPT_OVERLAP_TOTAL] / overlap_n) if overlap_n
-                             else 0.0 if self.cfg.run.engine == "event" else float("nan")),
+            "mean_overlap": self.engine.stats()["mean_overlap"],
             "elapsed_s": secs,
             "collisions_per_s": coll / secs if secs > 0 else float("nan"),
             "sphere_collisions_per_s": sphere_collisions(s.counters) / secs if secs > 0
@@ -310,6 +283,10 @@ class CaseRun:
             "seed": self.cfg.run.seed,
             "version": __version__,
             "config": self.cfg.to_dict(),
+            # for every key with an _err twin, its B leave-one-batch-out estimates (the same
+            # batches for every observer): the jackknife error of any function f of several
+            # keys is sqrt((B-1)/B sum_b (f_b - mean f)^2) over f_b = f(key_b, ...)
+            "jackknife": {"n_batches": len(next(iter(replicas.values()), [])), **replicas},
         })
         return out
 
