@@ -102,31 +102,111 @@ class State:
         return float(0.5 * np.sum(self.vel**2) + 0.05 * np.sum(self.spin**2))
 
 
+def _layer_candidate(n: int, Lx: float, Lz: float, height: float, layers: int, rows: int):
+    """Nearest-neighbour distance and columns of one candidate array (``_stacked_layers``)."""
+    per_layer = math.ceil(n / layers)
+    cols = math.ceil(per_layer / rows)
+    ax, az = Lx / cols, Lz / rows
+    dy = height / (layers - 1) if layers > 1 else math.inf
+    d_in = min(ax, math.hypot(ax / 2, az), 2 * az)
+    h_ab = min(math.hypot(ax / 2, az / 3), 2 * az / 3)
+    d_ab = math.hypot(h_ab, dy) if layers > 1 else math.inf
+    d_aa = 2 * dy if layers > 2 else math.inf
+    return min(d_in, d_ab, d_aa), cols
+
+
+_py_hypot = np.frompyfunc(math.hypot, 2, 1)
+
+
+def _distances(n: int, Lx: float, Lz: float, height: float, L: np.ndarray, R: np.ndarray,
+               hypot=np.hypot):
+    """``_layer_candidate``'s distance for arrays of layer counts ``L`` and row counts ``R``.
+
+    Returns (d, plain): divisions, products, ceil and min are the same IEEE operations as in
+    the scalar code, so with ``hypot=_py_hypot`` (math.hypot element by element) d is the
+    scalar code's, bit for bit; with np.hypot (fast) it may differ by a few ulp where a hypot
+    term sets it. ``plain`` marks where none can: the distance is set by ax, 2 az or 2 dy and
+    every hypot term is larger by far more than an ulp.
+    """
+    L = L.astype(np.float64)
+    R = R.astype(np.float64)
+    cols = np.ceil(np.ceil(float(n) / L) / R)
+    ax, az = Lx / cols, Lz / R
+    with np.errstate(divide="ignore"):
+        dy = np.where(L > 1, height / np.maximum(L - 1, 1), np.inf)
+    h = lambda a, b: np.asarray(hypot(a, b), dtype=np.float64)
+    d_in = np.minimum(np.minimum(ax, h(ax / 2, az)), 2 * az)
+    h_ab = np.minimum(h(ax / 2, az / 3), 2 * az / 3)
+    d_ab = np.where(L > 1, h(h_ab, np.where(L > 1, dy, 0.0)), np.inf)
+    d_aa = np.where(L > 2, 2 * dy, np.inf)
+    d = np.minimum(np.minimum(d_in, d_ab), d_aa)
+    flat = np.minimum(np.minimum(ax, 2 * az), d_aa)
+    curved = np.minimum(h(ax / 2, az), d_ab)
+    return d, curved > flat * (1.0 + 1e-12)
+
+
 def _stacked_layers(n: int, Lx: float, Lz: float, y0: float, y1: float):
     """The best expanded hexagonal array for n spheres: stacked triangular layers, ABAB.
 
     Each layer is a triangular lattice in x-z (rows along x, alternate rows shifted by half a
     spacing, an even number of rows so that it is periodic); layer B sits over the centroids of
     the triangles of layer A, shifted by (ax/2, az/3). Returns (min distance, layers, rows,
-    cols) of the candidate with the largest nearest-neighbour distance.
+    cols) of the candidate with the largest nearest-neighbour distance (the first one, in the
+    order layers then rows, among equals).
+
+    The candidates number (Ly / 0.5) x (Lz + 1): 2e8 for a 1e4 sigma cell, minutes in a Python
+    loop. They are screened in numpy, block by block of layer counts; a block, or the row
+    counts of a block, whose bound (2 dy, 2 az) is below the best so far is skipped (both fall
+    with the count); among the candidates within 1e-9 of the best, those whose distance a
+    hypot term may set are evaluated again with math.hypot, which makes every distance compared
+    that of the scalar loop, bit for bit; the first largest is kept. So the choice is the
+    loop's.
     """
     height = y1 - y0
-    best = None
     max_layers = max(1, int(math.floor(height / 0.5)) + 1)
-    for layers in range(1, max_layers + 1):
-        per_layer = math.ceil(n / layers)
-        for rows in range(2, 2 * int(Lz) + 3, 2):
-            cols = math.ceil(per_layer / rows)
-            ax, az = Lx / cols, Lz / rows
-            dy = height / (layers - 1) if layers > 1 else math.inf
-            d_in = min(ax, math.hypot(ax / 2, az), 2 * az)
-            h_ab = min(math.hypot(ax / 2, az / 3), 2 * az / 3)
-            d_ab = math.hypot(h_ab, dy) if layers > 1 else math.inf
-            d_aa = 2 * dy if layers > 2 else math.inf
-            dmin = min(d_in, d_ab, d_aa)
-            if best is None or dmin > best[0]:
-                best = (dmin, layers, rows, cols)
-    return best
+    all_rows = np.arange(2, 2 * int(Lz) + 3, 2, dtype=np.int64)
+    block = max(1, 1_000_000 // len(all_rows))
+    best = None  # (exact distance, layers, rows)
+    for l0 in range(1, max_layers + 1, block):
+        floor = -math.inf if best is None else best[0] * (1.0 - 1e-9)
+        if l0 > 2 and 2 * (height / (l0 - 1)) < floor:
+            break  # every later candidate has d <= 2 dy below the best
+        rows = all_rows[2 * (Lz / all_rows) >= floor]
+        if len(rows) == 0:
+            break
+        layers = np.arange(l0, min(l0 + block, max_layers + 1), dtype=np.int64)
+        L, R = np.broadcast_arrays(layers[:, None], rows[None, :])
+        d, plain = _distances(n, Lx, Lz, height, L, R)
+        near = d >= max(floor, float(d.max()) * (1.0 - 1e-9))
+        exact = d[near]
+        redo = ~plain[near]
+        if redo.any():
+            exact[redo] = _distances(n, Lx, Lz, height, L[near][redo], R[near][redo],
+                                     hypot=_py_hypot)[0]
+        k = int(np.argmax(exact))  # the first of the largest, in the loop's order
+        if best is None or exact[k] > best[0]:
+            best = (float(exact[k]), int(L[near][k]), int(R[near][k]))
+    dmin, cols = _layer_candidate(n, Lx, Lz, height, best[1], best[2])
+    return (dmin, best[1], best[2], cols)
+
+
+def _lattice_sites(layers: int, rows: int, cols: int, Lx: float, Lz: float, y0: float,
+                   y1: float) -> np.ndarray:
+    """Every site of the chosen array, (layers x rows x cols, 3), layer by layer, row by row:
+    x = (i + (j mod 2)/2 + (k mod 2)/2) ax, z = (j + (k mod 2)/3) az, y evenly spaced from y0 to
+    y1 (one layer: midway), folded into the period. The same operations in the same order as
+    a loop over the sites would make, so the same bits."""
+    ax, az = Lx / cols, Lz / rows
+    dy = (y1 - y0) / (layers - 1) if layers > 1 else 0.0
+    k = np.arange(layers, dtype=np.int64)[:, None, None]
+    j = np.arange(rows, dtype=np.int64)[None, :, None]
+    i = np.arange(cols, dtype=np.int64)[None, None, :]
+    shape = (layers, rows, cols)
+    x = np.broadcast_to((i + 0.5 * (j % 2) + 0.5 * (k % 2)) * ax, shape)
+    y = np.broadcast_to(y0 + k * dy if layers > 1 else np.full((1, 1, 1), 0.5 * (y0 + y1)),
+                        shape)
+    z = np.broadcast_to((j + (k % 2) / 3.0) * az, shape)
+    return np.stack([np.remainder(x, Lx), y, np.remainder(z, Lz)], axis=-1).reshape(-1, 3)
 
 
 def hexagonal_array(n: int, box, rng: np.random.Generator, top: float = 0.5) -> np.ndarray:
@@ -150,17 +230,7 @@ def hexagonal_array(n: int, box, rng: np.random.Generator, top: float = 0.5) -> 
             f"a {Lx:g} x {Ly:g} x {Lz:g} cell without overlap; lower the volume fraction or enlarge "
             "the cell")
     _, layers, rows, cols = best
-    ax, az = Lx / cols, Lz / rows
-    dy = (y1 - y0) / (layers - 1) if layers > 1 else 0.0
-    sites = []
-    for k in range(layers):
-        y = y0 + k * dy if layers > 1 else 0.5 * (y0 + y1)
-        for j in range(rows):
-            for i in range(cols):
-                x = (i + 0.5 * (j % 2) + 0.5 * (k % 2)) * ax
-                z = (j + (k % 2) / 3.0) * az
-                sites.append((x % Lx, y, z % Lz))
-    sites = np.array(sites)
+    sites = _lattice_sites(layers, rows, cols, Lx, Lz, y0, y1)
     choice = np.sort(rng.choice(len(sites), size=n, replace=False))
     pos = sites[choice]
     _assert_no_overlap(pos, Lx, Lz)

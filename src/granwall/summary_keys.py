@@ -8,8 +8,8 @@ that is not a physical quantity (a name, a count of events, a config).
 A statistic with ``has_error`` has an ``_err`` twin in the summary: its standard error, the
 jackknife over batches (:mod:`granwall.measure.wall`); :func:`lookup` resolves the twin too.
 
-Keys whose presence depends on the run (the histogram keys when ``measure.histogram_impacts``
-is 0, the jackknife replicates before they are written) are listed in :data:`OPTIONAL`.
+Keys whose presence depends on the run (the histogram keys, absent when
+``measure.histogram_impacts`` is 0; ``resumed_with``) are listed in :data:`OPTIONAL`.
 """
 from __future__ import annotations
 
@@ -168,7 +168,8 @@ KEYS: tuple[SummaryKey, ...] = (
     _k("config", "the resolved run config (a dict)", "", section=PROV, has_error=False),
     _k("resumed_with", "options changed on --resume (a dict; only when some were)", "",
        section=PROV, has_error=False),
-    _k("jackknife", "leave-one-batch-out estimates of every statistic with an error (a dict)",
+    _k("jackknife", "n_batches and the leave-one-batch-out estimates of every key with an "
+       "_err twin (a dict)",
        "", section=PROV, has_error=False),
 )
 
@@ -176,11 +177,10 @@ _BY_KEY = {k.key: k for k in KEYS}
 if len(_BY_KEY) != len(KEYS):  # pragma: no cover - a typo in the table above
     raise RuntimeError("summary_keys: a key is listed twice")
 
-#: keys a run may leave out: the histograms (measure.histogram_impacts = 0) and the jackknife
-#: replicates (written by the protocol once batches exist), and what a resume changed
+#: keys a run may leave out: the histograms (measure.histogram_impacts = 0) and what a resume
+#: changed (only when it changed something)
 OPTIONAL = frozenset({"histogram_impacts_used", "histogram_inside_before",
-                      "histogram_inside_after", "Cy_mean_incoming_norm", "jackknife",
-                      "resumed_with"})
+                      "histogram_inside_after", "Cy_mean_incoming_norm", "resumed_with"})
 
 #: rows of ``granwall run``'s short table, in order
 RUN_TABLE = ("r", "S_over_N", "Q_over_N_sqrt3T", "N", "S", "D", "T", "tau", "sliding_fraction",
