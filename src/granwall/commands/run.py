@@ -1,7 +1,6 @@
 """``granwall run``: one steady point of the Couette cell (settle, then measure)."""
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
@@ -90,17 +89,19 @@ def _resume_changes(args) -> dict:
 
 def _stored_config(out: Path):
     """(what, config dict) of a run already in ``out``; (None, None) when it holds none."""
-    from ..io import read_json, read_npz
+    from ..checkpoint import CHECKPOINT_FILE, CheckpointError, read_checkpoint
+    from ..io import read_json
     if (out / "summary.json").is_file():
         try:
             return "finished run", read_json(out / "summary.json").get("config")
         except (OSError, ValueError, AttributeError):
             return "finished run", "unreadable"
-    if (out / "state.npz").is_file():
+    if (out / CHECKPOINT_FILE).is_file():
         try:
-            return "partial run", json.loads(str(read_npz(out / "state.npz")["config"]))
-        except Exception:  # noqa: BLE001 - a damaged checkpoint is still someone's run
+            ck = read_checkpoint(out / CHECKPOINT_FILE)
+        except CheckpointError:  # a damaged checkpoint is still someone's run
             return "partial run", "unreadable"
+        return "partial run", ck.config.to_dict() if ck.config is not None else "unreadable"
     for marker, what in (("plan.json", "sweep"), ("series.csv", "series"),
                          ("point.json", "series or sweep point")):
         if (out / marker).is_file():
@@ -146,11 +147,11 @@ def _refuse_another_run(out: Path, cfg, force: bool) -> None:
 # ---- running -------------------------------------------------------------------------------
 def _interrupted(err, run, out: Path) -> int:
     p = run.progress
-    where = (f"{run.phases[p.phase][0]} phase, realization {p.realization}"
-             if p.phase < len(run.phases) else "the end")
-    print(f"granwall: interrupted by {signal_name(err.signum)} at {where} (t = "
-          f"{run.state.time:.6g}); checkpoint written; resume with: granwall run --resume "
-          f"{out}", file=sys.stderr)
+    where = getattr(err, "where", "") or (run.phases[p.phase][0] if p.phase < len(run.phases)
+                                          else "the end")
+    print(f"granwall: interrupted by {signal_name(err.signum)} at {where} (realization "
+          f"{p.realization}); checkpoint written; resume with: granwall run --resume {out}",
+          file=sys.stderr)
     return exit_status(err.signum)
 
 
@@ -164,12 +165,10 @@ def main(args) -> int:
         changes = _resume_changes(args)
         if not out.is_dir():
             raise UsageError(f"--resume {out}: no such folder (a run folder holding state.npz)")
-        from ..protocol import CHECKPOINT_FILE
-        from ._checkpoint import read_checkpoint
+        from ..checkpoint import CHECKPOINT_FILE
         if not (out / CHECKPOINT_FILE).is_file():
             raise UsageError(f"--resume {out}: no checkpoint {out / CHECKPOINT_FILE} (a run "
                              "folder written by granwall run)")
-        read_checkpoint(out / CHECKPOINT_FILE)
         check_out_dir(out, "--resume")
     else:
         cfg = load_config(args)
@@ -180,12 +179,7 @@ def main(args) -> int:
     args.error_dir = out
     with hold(out, "granwall run"):
         if args.resume:
-            try:
-                run = CaseRun.resume(out)
-            except (KeyError, ValueError, TypeError, IndexError) as err:
-                raise UsageError(f"{out / 'state.npz'}: cannot be resumed ({type(err).__name__}: "
-                                 f"{err}) (a state.npz written by this granwall version)") \
-                    from None
+            run = CaseRun.resume(out)  # verified first: a CheckpointError is a user error
             if changes:
                 from .. import config as config_mod
                 new = config_mod.from_dict(config_mod.apply_overrides(run.cfg.to_dict(),
