@@ -104,7 +104,9 @@ def _load(path: Path) -> dict[str, np.ndarray]:
         with np.load(path, allow_pickle=False) as data:
             return {k: data[k] for k in data.files}
     except (zipfile.BadZipFile, zlib.error, EOFError, ValueError, OSError, KeyError,
-            UnicodeDecodeError) as err:
+            UnicodeDecodeError, NotImplementedError, RuntimeError) as err:
+        # a flipped bit can name an unknown compression method (NotImplementedError) or set
+        # the encryption flag (RuntimeError: password required)
         raise CheckpointError(f"{path}: not a readable checkpoint (truncated or not an npz "
                               f"archive: {type(err).__name__})") from None
 

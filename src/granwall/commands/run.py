@@ -84,6 +84,8 @@ def _resume_changes(args) -> dict:
             raise UsageError(f"--set {item}: would change the run, refused with --resume "
                              f"(allowed on resume: {', '.join(RESUME_ALLOWED) or 'none'})")
         changes[key] = parse_value(item.split("=", 1)[1].strip())
+        if isinstance(changes[key], str) and changes[key].strip().lower() in ("inf", "+inf"):
+            changes[key] = float("inf")
     return changes
 
 
@@ -165,31 +167,36 @@ def main(args) -> int:
         changes = _resume_changes(args)
         if not out.is_dir():
             raise UsageError(f"--resume {out}: no such folder (a run folder holding state.npz)")
-        from ..checkpoint import CHECKPOINT_FILE
+        from ..checkpoint import CHECKPOINT_FILE, read_checkpoint
         if not (out / CHECKPOINT_FILE).is_file():
             raise UsageError(f"--resume {out}: no checkpoint {out / CHECKPOINT_FILE} (a run "
                              "folder written by granwall run)")
+        ck = read_checkpoint(out / CHECKPOINT_FILE)  # verified before anything is written
+        if ck.config is None:
+            raise UsageError(f"--resume {out}: {out / CHECKPOINT_FILE} holds a state only, not "
+                             "a run to resume")
+        new = None
+        if changes:
+            from .. import config as config_mod
+            new = config_mod.from_dict(config_mod.apply_overrides(ck.config.to_dict(), args.set))
         check_out_dir(out, "--resume")
     else:
         cfg = load_config(args)
         resources.check(cfg)
         out = Path(args.out if args.out is not None else DEFAULT_OUT)
         check_out_dir(out)
+        _refuse_another_run(out, cfg, args.force)
         changes = {}
     args.error_dir = out
     with hold(out, "granwall run"):
         if args.resume:
             run = CaseRun.resume(out)  # verified first: a CheckpointError is a user error
-            if changes:
-                from .. import config as config_mod
-                new = config_mod.from_dict(config_mod.apply_overrides(run.cfg.to_dict(),
-                                                                      args.set))
+            if new is not None:
                 for key in changes:
                     section, field = key.split(".")
                     setattr(getattr(run.cfg, section), field,
                             getattr(getattr(new, section), field))
         else:
-            _refuse_another_run(out, cfg, args.force)
             run = CaseRun(cfg, out=out)
         with interrupts.install():
             try:

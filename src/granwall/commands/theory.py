@@ -32,7 +32,7 @@ def _bounded(name: str, low: float, high: float, inf_ok: bool = False):
 
 
 def _nu(text: str) -> float:
-    v = _bounded(f"volume fraction, 0 < nu < {NU_MAX}", 0.0, NU_MAX)(text)
+    v = _bounded(f"volume fraction, 0 < nu < {NU_MAX}", -math.inf, math.inf)(text)
     if v <= 0.0 or v >= NU_MAX:
         raise argparse.ArgumentTypeError(
             f"{v:g} is out of range (volume fraction, 0 < nu < {NU_MAX}, random close packing)")
