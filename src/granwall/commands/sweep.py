@@ -18,9 +18,9 @@ def add_parser(subparsers) -> None:
                "kept, a point part-way resumes from its checkpoint. Ctrl-C or SIGTERM stop it "
                "(exit 130 or 143); the local workers' output is in OUT/dask.log. One sweep per "
                "folder: a second one on the same --out exits at once with status 2.")
-    p.add_argument("matrix", nargs="?", help="matrix TOML file ([base], [axes]; see granwall.sweep), "
-                                             "or a shipped campaign by name (quick_matrix, "
-                                             "paper_matrix, figNN)")
+    p.add_argument("matrix", nargs="?",
+                   help="matrix TOML file ([base], [axes]; see granwall.sweep), or a shipped "
+                        "campaign by name (quick_matrix, paper_matrix, figNN)")
     p.add_argument("--out", help="sweep folder (default runs/<matrix name>)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a running dask scheduler, e.g. tcp://host:8786 (default: a local "
