@@ -48,7 +48,9 @@ nb_render_markdown_format = "myst"    # Markdown output of a cell (the tables of
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 # ---- API reference
-autodoc_default_options = {"members": True, "show-inheritance": False}
+# scipy's cKDTree, imported by some modules, is a compiled class autodoc cannot introspect
+autodoc_default_options = {"members": True, "show-inheritance": False,
+                           "exclude-members": "cKDTree"}
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"            # numpydoc's Parameters sections say the types
 numpydoc_show_class_members = False

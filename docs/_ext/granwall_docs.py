@@ -181,10 +181,6 @@ API_GROUPS = [
     ("Kernels", "granwall.kernels", "numba `@njit(cache=True)` kernels on flat float64 arrays; "
                                     "they import only numpy, numba, math and each other."),
 ]
-#: module members autodoc must not document (imported classes it cannot introspect)
-API_EXCLUDE = {"granwall.state": "cKDTree"}
-
-
 def api_modules() -> str:
     import pkgutil
 
@@ -206,8 +202,6 @@ def api_modules() -> str:
         lines += [f"## {title}", "", what, "", "```{eval-rst}"]
         for m in mods:
             lines.append(f".. automodule:: {m}")
-            if m in API_EXCLUDE:
-                lines.append(f"   :exclude-members: {API_EXCLUDE[m]}")
         lines += ["```", ""]
     return "\n".join(lines)
 
