@@ -43,7 +43,7 @@ def test_a_users_file_wins_over_a_shipped_name(tmp_path, monkeypatch):
 
 def test_unknown_campaign_names_the_choices(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(ConfigError, match=r"'nope'.*no such file.*quick_matrix"):
+    with pytest.raises(ConfigError, match=r"'nope' does not exist.*quick_matrix"):
         sweep.load_matrix("nope")
-    with pytest.raises(ConfigError, match="no such file"):
+    with pytest.raises(ConfigError, match="does not exist"):
         sweep.load_matrix("campaigns/fig02.toml")   # a path that does not exist is not a name

@@ -45,5 +45,5 @@ def resolve(name_or_path, what: str = "campaign") -> Path:
     found = shipped(str(name_or_path))
     if found is not None:
         return found
-    raise ConfigError(f"{what} {str(name_or_path)!r}: no such file, nor a shipped campaign "
-                      f"(a path to a TOML file, or one of: {', '.join(names())})")
+    raise ConfigError(f"{what} {str(name_or_path)!r} does not exist and names no shipped "
+                      f"campaign (a path to a TOML file, or one of: {', '.join(names())})")
