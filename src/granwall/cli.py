@@ -149,6 +149,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Rapid granular flows of frictional spheres against a flat, frictional wall "
                     "(Louge 1994): simulations and boundary-condition theory.")
     sub = parser.add_subparsers(dest="command", required=True)
+    # temporary hook (continuum helper) until commands.ALL assembles the subcommands
+    from .commands import bc as _bc_cmd, continuum as _continuum_cmd
+    _bc_cmd.add_parser(sub), _continuum_cmd.add_parser(sub)
 
     p = sub.add_parser("run", help="run one steady point of the Couette cell")
     p.add_argument("config", nargs="?", help="TOML config (default: the built-in Fig. 2 case)")

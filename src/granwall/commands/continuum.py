@@ -1,0 +1,149 @@
+"""``granwall continuum RUN_DIR``: the steady 1-D kinetic-theory solver against the particles.
+
+For a run folder (or every point of a series or sweep folder) solves the Couette cell between
+the wall and the match height with each selected wall condition (:mod:`granwall.continuum.
+compare`), writes the predicted nu(y), T(y), u(y) (``continuum.nc``), the wall values predicted
+against measured and the scores (``continuum.json``) and a figure against the simulated profiles
+(``continuum.png``); for several points also ``comparison.csv`` and ``wall_values.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+ALL = "all"
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    from ..continuum.compare import CONDITIONS
+    p = subparsers.add_parser(
+        "continuum", help="1-D kinetic-theory solution of a run with selectable wall conditions",
+        description=__doc__.split("\n\n")[1])
+    p.add_argument("run_dir", help="a run folder, or a series or sweep folder (every point)")
+    p.add_argument("--bc", default="measured,jenkins,paper,jj,jj_measured,li_benyahia",
+                   help=f"comma list of wall conditions, or 'all' ({', '.join(CONDITIONS)})")
+    p.add_argument("--y-match", type=float, help="match height [sigma] (default Ly/2)")
+    p.add_argument("--phi-prime", type=float, default=0.5,
+                   help="phi' of the constant Johnson-Jackson condition 'jj' (0.5)")
+    p.add_argument("--e-w", type=float, help="e_w of 'jj' (default: the wall's e)")
+    p.add_argument("--refit", metavar="TABLE",
+                   help="results table whose refit of Eqs. (25)-(29) condition 'refit' uses")
+    p.add_argument("--fits", metavar="RESULTS",
+                   help="results folder whose u_s fits condition 'fit' uses (default RUN_DIR)")
+    p.add_argument("--out", help="output folder (default RUN_DIR/continuum)")
+    p.set_defaults(func=main)
+    return p
+
+
+def _error(what: str) -> int:
+    print(f"granwall: error: {what}", file=sys.stderr)
+    return 2
+
+
+def _refit_constants(table_path):
+    import pandas as pd
+    from ..theory import refit
+    p = Path(table_path)
+    df = pd.read_parquet(p) if p.suffix == ".parquet" else pd.read_csv(p)
+    df = df.rename(columns={"wall.e": "e", "wall.mu": "mu", "wall.beta0": "beta0"})
+    stress = refit.refit_stress_ratio(df)
+    flux = refit.refit_flux(df, start=stress.constants)
+    return flux.constants
+
+
+def _points(run_dir: Path):
+    if (run_dir / "summary.json").is_file():
+        return [run_dir]
+    pts = sorted(p.parent for p in run_dir.glob("point_*/summary.json"))
+    pts += sorted(p.parent for p in run_dir.glob("points/*/summary.json"))
+    return [p for p in pts if (p / "profiles.nc").is_file()]
+
+
+def _dataset(result):
+    import numpy as np
+    import xarray as xr
+    data = {}
+    for name, sol in result["solutions"].items():
+        y = xr.DataArray(sol.y, dims=f"y_{name}")
+        data[f"y_{name}"] = y
+        for key in ("u", "T", "nu", "q", "S"):
+            data[f"{key}_{name}"] = xr.DataArray(np.asarray(getattr(sol, key)), dims=f"y_{name}")
+    ds = xr.Dataset(data)
+    ds.attrs.update({"title": "granwall continuum: predicted profiles per wall condition",
+                     "y_match": result["y_match"], "run": result["run"],
+                     "units": "y [sigma], u [sqrt(T0)], T [T0], q [m T0^1.5/sigma^3], "
+                              "S [m T0/sigma^3]"})
+    return ds
+
+
+def main(args) -> int:
+    from ..continuum import compare, plots
+    from ..continuum import bc as bc_table
+    from ..io import _atomic, write_json, write_netcdf
+
+    run_dir = Path(args.run_dir)
+    if not run_dir.is_dir():
+        return _error(f"RUN_DIR: {run_dir}: no such folder (a run, series or sweep folder)")
+    names = list(compare.CONDITIONS) if args.bc == ALL else [n.strip() for n in args.bc.split(",")]
+    bad = [n for n in names if n not in compare.CONDITIONS]
+    if bad or not names:
+        return _error(f"--bc: unknown wall condition {', '.join(bad) or '(none)'} (allowed: "
+                      f"{', '.join(compare.CONDITIONS)} or all)")
+    for opt, v in (("--phi-prime", args.phi_prime), ("--e-w", args.e_w)):
+        if v is not None and not (0.0 <= v <= (math.inf if opt == "--phi-prime" else 1.0)):
+            return _error(f"{opt}: {v} out of range ({'>= 0' if opt == '--phi-prime' else '0..1'})")
+    points = _points(run_dir)
+    if not points:
+        return _error(f"RUN_DIR: {run_dir}: no summary.json with profiles.nc in it or its points")
+    refit_constants = None
+    if "refit" in names:
+        if not args.refit:
+            return _error("--refit: condition 'refit' needs a results table (--refit TABLE)")
+        if not Path(args.refit).is_file():
+            return _error(f"--refit: {args.refit}: no such table file")
+        refit_constants = _refit_constants(args.refit)
+    fit_rows = None
+    if "fit" in names:
+        try:
+            fit_rows = bc_table.bc_table(args.fits or run_dir)
+        except FileNotFoundError as err:
+            return _error(f"--fits: {err}")
+    out = Path(args.out) if args.out else run_dir / "continuum"
+    table = []
+    for point in points:
+        try:
+            res = compare.compare_run(point, names, y_match=args.y_match,
+                                      phi_prime=args.phi_prime, e_w=args.e_w,
+                                      refit_constants=refit_constants, fit_rows=fit_rows)
+        except ValueError as err:
+            return _error(f"--y-match: {err}")
+        folder = out if len(points) == 1 else out / point.name
+        write_netcdf(folder / "continuum.nc", _dataset(res))
+        write_json(folder / "continuum.json", {k: res[k] for k in (
+            "run", "y_match", "match", "material", "e_eff", "measured", "results", "skipped")})
+        plots.plot_comparison(res, folder / "continuum.png")
+        m = res["material"]
+        for name, r in res["results"].items():
+            table.append({"point": point.name, "bc": name, "wall.e": m["wall.e"],
+                          "wall.mu": m["wall.mu"], "flow.shear": m["flow.shear"],
+                          "u_s": res["measured"]["u_s"], "u_s_err": res["measured"]["u_s_err"],
+                          "T_wall": res["measured"]["T"], "T_wall_err": res["measured"]["T_err"],
+                          **{k: v for k, v in r.items() if k not in ("params", "message")}})
+        print(f"{point}: y_match = {res['y_match']:g}")
+        for name, r in res["results"].items():
+            print(f"  {name:<12} {'ok ' if r['success'] else 'FAIL'} T rms {r['T_rms_pct']:.3g} % "
+                  f"({r['T_rms_sigma']:.3g} sigma), u rms {r['u_rms_pct']:.3g} % "
+                  f"({r['u_rms_sigma']:.3g} sigma), u_s {r['u_s_pred']:.4g} "
+                  f"(measured {res['measured']['u_s']:.4g}), T_wall {r['T_wall_pred']:.3g} "
+                  f"(measured {res['measured']['T']:.3g})")
+        for name, why in res["skipped"].items():
+            print(f"  {name:<12} skipped: {why}")
+    if len(points) > 1:
+        import pandas as pd
+        df = pd.DataFrame(table)
+        _atomic(out / "comparison.csv", lambda tmp: df.to_csv(tmp, index=False))
+        plots.plot_wall_values(table, out / "wall_values.png")
+        print(f"-> {out / 'comparison.csv'}")
+    return 0

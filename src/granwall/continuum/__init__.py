@@ -1,0 +1,16 @@
+"""Wall boundary conditions in a continuum model's own variables, and a 1-D continuum solver.
+
+- :mod:`~granwall.continuum.kinetic`: Lun et al. (1984) closures with Jenkins & Zhang's effective
+  restitution (the bulk of the continuum model);
+- :mod:`~granwall.continuum.johnson_jackson`: the Johnson-Jackson wall forms as MFIX and
+  OpenFOAM implement them, and Li & Benyahia's variable specularity;
+- :mod:`~granwall.continuum.errors`: jackknife errors of derived quantities (first-order
+  propagation where a summary has no replicates);
+- :mod:`~granwall.continuum.bc`: the boundary-condition table from results (``granwall bc``);
+- :mod:`~granwall.continuum.fits`: fitted forms of S/N, Q/(N sqrt(3T)) and the contact slip
+  against the flow's slip u_s/sqrt(3T);
+- :mod:`~granwall.continuum.solver`: the steady Couette solver (``granwall continuum``);
+- :mod:`~granwall.continuum.compare`: continuum against particles, with figures.
+
+The modelling choices are stated in each module and collected in ``docs/continuum.md``.
+"""

@@ -1,0 +1,199 @@
+"""Continuum against particles: solve each wall condition for a run and score it (item 2-3).
+
+For one run folder (``summary.json`` + ``profiles.nc``): the simulated state at the match height
+(mass averages of the strips within +-``MATCH_HALF_WIDTH`` of y_m; default y_m = Ly/2), the
+conditions of :func:`conditions`, one :func:`granwall.continuum.solver.solve` each, and per
+condition the scores
+
+- ``T_rms_sigma``, ``u_rms_sigma``: rms over the strips with ``COMPARE_FROM <= y <= y_m`` of
+  (predicted - simulated) / simulated error;
+- ``T_rms_pct``, ``u_rms_pct``: rms of the difference over rms of the simulated profile, in %;
+- ``u_s_pred`` against the measured u_s (``c_wall_x``) and ``T_wall_pred`` against the measured T,
+  with their differences in units of the measured errors (``u_s_z``, ``T_wall_z``).
+
+The first sigma above the wall is left out of the rms because the particles layer there (nu
+oscillates with period ~sigma, Fig. 25) and no continuum resolves that; the wall values are
+scored separately.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ..io import read_json
+from . import bc as bc_table
+from . import fits as us_fits
+from . import kinetic, solver
+
+__all__ = ["MATCH_HALF_WIDTH", "COMPARE_FROM", "load_run", "conditions", "compare_run",
+           "CONDITIONS"]
+
+MATCH_HALF_WIDTH = 0.5
+COMPARE_FROM = 1.0
+#: names accepted by ``granwall continuum --bc``
+CONDITIONS = ("measured", "jenkins", "paper", "refit", "fit", "jj", "jj_measured",
+              "li_benyahia")
+
+
+def load_run(run_dir) -> tuple[dict, xr.Dataset]:
+    """A run's summary and strip profiles."""
+    d = Path(run_dir)
+    for name in ("summary.json", "profiles.nc"):
+        if not (d / name).is_file():
+            raise FileNotFoundError(f"{d}: no {name} in it (a run folder written by granwall run)")
+    with xr.open_dataset(d / "profiles.nc") as ds:
+        prof = ds.load()
+    return read_json(d / "summary.json"), prof
+
+
+def _match_state(prof: xr.Dataset, y_m: float) -> dict:
+    y = prof["y"].values
+    sel = np.abs(y - y_m) <= MATCH_HALF_WIDTH
+    if not np.any(sel):
+        raise ValueError(f"match height {y_m}: no strip within {MATCH_HALF_WIDTH} of it")
+    u = prof["c_mass"].values[:, 0]
+    return {"u_m": float(np.nanmean(u[sel])), "T_m": float(np.nanmean(prof["T_mass"].values[sel])),
+            "nu_m": float(np.nanmean(prof["nu_mass"].values[sel]))}
+
+
+def conditions(summary: dict, names, *, phi_prime: float = 0.5, e_w: float | None = None,
+               refit_constants=None, fit_rows: list[dict] | None = None) -> dict:
+    """The wall conditions ``names`` for this run's material (skipping those that do not apply).
+
+    Returns ``{name: WallCondition or str}``: a string says why a condition was skipped.
+    """
+    m = bc_table.material(summary)
+    e, mu, beta0 = m["wall.e"], m["wall.mu"], m["wall.beta0"]
+    row = bc_table.bc_row(summary)
+    out = {}
+    for name in names:
+        if name == "measured":
+            out[name] = solver.fixed(float(summary["S"]), float(summary["Q"]))
+            out[name].name = "measured"
+        elif name == "jenkins":
+            out[name] = solver.jenkins_limits(e, mu, beta0)
+        elif name == "paper":
+            out[name] = solver.paper(e, mu, beta0)
+        elif name == "refit":
+            out[name] = (solver.paper(e, mu, beta0, refit_constants, name="refit")
+                         if refit_constants is not None else "needs --refit TABLE")
+        elif name == "jj":
+            out[name] = solver.johnson_jackson(phi_prime, e if e_w is None else e_w)
+        elif name == "jj_measured":
+            ok = math.isfinite(row["phi_prime"]) and math.isfinite(row["e_w"])
+            out[name] = (solver.johnson_jackson(row["phi_prime"], row["e_w"], name="jj_measured")
+                         if ok else "no real e_w at the measured state")
+        elif name == "li_benyahia":
+            out[name] = (solver.li_benyahia(mu, e) if math.isfinite(mu)
+                         else "Li & Benyahia's phi0 is undefined at mu = inf")
+        elif name == "fit":
+            out[name] = _fitted(row, fit_rows)
+        else:
+            raise ValueError(f"unknown wall condition {name!r} (allowed: {', '.join(CONDITIONS)})")
+    return out
+
+
+def _fitted(row, fit_rows):
+    if not fit_rows:
+        return "needs --fits RESULTS"
+    same = [r for r in fit_rows
+            if all(_same(r.get(k), row.get(k)) for k in us_fits.MATERIAL_KEYS)]
+    chosen = {f["target"]: f for f in us_fits.fit_table(same) if f["chosen"]}
+    if "S_over_N" not in chosen or "Q_over_N_sqrt3T" not in chosen:
+        return "no fit for this material in --fits"
+    return solver.fitted(chosen["S_over_N"], chosen["Q_over_N_sqrt3T"])
+
+
+def _same(a, b) -> bool:
+    try:
+        a, b = float(a), float(b)
+    except (TypeError, ValueError):
+        return a == b
+    return a == b or (math.isnan(a) and math.isnan(b))
+
+
+def _guess(summary, prof, y_m, e):
+    y = prof["y"].values
+    T = np.asarray(prof["T_mass"].values, dtype=float)
+    u = np.asarray(prof["c_mass"].values[:, 0], dtype=float)
+    ok = np.isfinite(T) & np.isfinite(u) & (T > 0) & (y <= y_m + 1.0)
+    y, T, u = y[ok], T[ok], u[ok]
+    near = np.abs(y - y_m) <= 2.0
+    slope = np.polyfit(y[near], np.log(T[near]), 1)[0] if near.sum() > 2 else 0.0
+    nu_m = _match_state(prof, y_m)["nu_m"]
+    T_m = float(np.interp(y_m, y, T))
+    q_m = -float(kinetic.conductivity(nu_m, T_m, e)) * T_m * slope
+    Q = float(summary["Q"])
+    q = Q + (q_m - Q) * (y - y[0]) / max(y[-1] - y[0], 1e-9)
+    return {"y": y, "u": u, "T": T, "q": q, "S": np.full_like(y, float(summary["S"]))}
+
+
+def _scores(sol, prof, y_m):
+    y = prof["y"].values
+    sel = (y >= COMPARE_FROM) & (y <= y_m)
+    out = {}
+    for key, sim, err, pred in (
+            ("T", prof["T_mass"].values, prof["T_mass_err"].values, sol.T),
+            ("u", prof["c_mass"].values[:, 0], prof["c_mass_err"].values[:, 0], sol.u)):
+        p = np.interp(y[sel], sol.y, pred)
+        s, e = sim[sel], err[sel]
+        ok = np.isfinite(s) & np.isfinite(e) & (e > 0)
+        d = p[ok] - s[ok]
+        out[f"{key}_rms_sigma"] = float(np.sqrt(np.mean((d / e[ok]) ** 2)))
+        out[f"{key}_rms_pct"] = float(100.0 * np.sqrt(np.mean(d**2)) / np.sqrt(np.mean(s[ok] ** 2)))
+    return out
+
+
+def compare_run(run_dir, names=("measured", "jenkins", "paper", "jj", "jj_measured",
+                                "li_benyahia"), *, y_match: float | None = None,
+                phi_prime: float = 0.5, e_w: float | None = None, refit_constants=None,
+                fit_rows=None) -> dict:
+    """Solve every condition for one run and score it (module docstring).
+
+    Returns ``{"run", "y_match", "match", "material", "measured", "results": {name: {...}},
+    "solutions": {name: Solution}, "skipped": {name: why}}``.
+    """
+    summary, prof = load_run(run_dir)
+    m = bc_table.material(summary)
+    Ly = m["cell.Ly"]
+    y_m = Ly / 2.0 if y_match is None else float(y_match)
+    if not (1.0 < y_m < Ly - 0.5):
+        raise ValueError(f"--y-match {y_m}: outside the cell (allowed 1 < y < Ly - 0.5 = "
+                         f"{Ly - 0.5:g})")
+    e_eff = kinetic.effective_restitution(m["particles.e"], m["particles.mu"])
+    match = _match_state(prof, y_m)
+    guess = _guess(summary, prof, y_m, e_eff)
+    row = bc_table.bc_row(summary)
+    measured = {"u_s": row["u_s"], "u_s_err": row["u_s_err"], "T": row["T"],
+                "T_err": row["T_err"], "nu_w": row["nu_w"], "S": row["S"], "Q": row["Q"],
+                "phi_prime": row["phi_prime"], "e_w": row["e_w"]}
+    results, solutions, skipped = {}, {}, {}
+    for name, wall in conditions(summary, names, phi_prime=phi_prime, e_w=e_w,
+                                 refit_constants=refit_constants, fit_rows=fit_rows).items():
+        if isinstance(wall, str):
+            skipped[name] = wall
+            continue
+        try:
+            sol = solver.solve(wall, e=e_eff, y_m=y_m, gravity=m["flow.gravity"], guess=guess,
+                               **match)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as err:
+            skipped[name] = f"solver failed: {err}"
+            continue
+        solutions[name] = sol
+        res = {"success": sol.success, "message": sol.message, "u_s_pred": sol.u_wall,
+               "T_wall_pred": sol.T_wall, "nu_wall_pred": sol.nu_wall,
+               "S_pred": float(sol.S[0]), "Q_pred": float(sol.q[0])}
+        res["u_s_z"] = (sol.u_wall - row["u_s"]) / row["u_s_err"] if row["u_s_err"] > 0 else math.nan
+        res["T_wall_z"] = (sol.T_wall - row["T"]) / row["T_err"] if row["T_err"] > 0 else math.nan
+        res["u_s_pct"] = 100.0 * (sol.u_wall - row["u_s"]) / abs(row["u_s"]) if row["u_s"] else math.nan
+        res["T_wall_pct"] = 100.0 * (sol.T_wall - row["T"]) / row["T"]
+        res.update(_scores(sol, prof, y_m) if sol.success else
+                   {k: math.nan for k in ("T_rms_sigma", "T_rms_pct", "u_rms_sigma", "u_rms_pct")})
+        res["params"] = wall.params
+        results[name] = res
+    return {"run": str(run_dir), "y_match": y_m, "match": match, "material": m,
+            "e_eff": e_eff, "measured": measured, "results": results, "solutions": solutions,
+            "skipped": skipped, "profiles": prof}
