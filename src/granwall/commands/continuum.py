@@ -32,6 +32,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
                    help="results table whose refit of Eqs. (25)-(29) condition 'refit' uses")
     p.add_argument("--fits", metavar="RESULTS",
                    help="results folder whose u_s fits condition 'fit' uses (default RUN_DIR)")
+    p.add_argument("--bulk", choices=("jenkins-zhang", "particles"), default="jenkins-zhang",
+                   help="restitution of the bulk closure: Jenkins & Zhang's e - 1.5 mu "
+                        "exp(-3 mu) (default) or the particles' e (friction ignored)")
     p.add_argument("--out", help="output folder (default RUN_DIR/continuum)")
     p.set_defaults(func=main)
     return p
@@ -116,7 +119,8 @@ def main(args) -> int:
         try:
             res = compare.compare_run(point, names, y_match=args.y_match,
                                       phi_prime=args.phi_prime, e_w=args.e_w,
-                                      refit_constants=refit_constants, fit_rows=fit_rows)
+                                      refit_constants=refit_constants, fit_rows=fit_rows,
+                                      bulk=args.bulk)
         except ValueError as err:
             return _error(f"--y-match: {err}")
         folder = out if len(points) == 1 else out / point.name

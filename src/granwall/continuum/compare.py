@@ -33,6 +33,8 @@ __all__ = ["MATCH_HALF_WIDTH", "COMPARE_FROM", "load_run", "conditions", "compar
 
 MATCH_HALF_WIDTH = 0.5
 COMPARE_FROM = 1.0
+#: bulk restitutions accepted by :func:`compare_run`
+BULK = ("jenkins-zhang", "particles")
 #: names accepted by ``granwall continuum --bc``
 CONDITIONS = ("measured", "jenkins", "paper", "refit", "fit", "jj", "jj_measured",
               "li_benyahia")
@@ -150,9 +152,11 @@ def _scores(sol, prof, y_m):
 def compare_run(run_dir, names=("measured", "jenkins", "paper", "jj", "jj_measured",
                                 "li_benyahia"), *, y_match: float | None = None,
                 phi_prime: float = 0.5, e_w: float | None = None, refit_constants=None,
-                fit_rows=None) -> dict:
+                fit_rows=None, bulk: str = "jenkins-zhang") -> dict:
     """Solve every condition for one run and score it (module docstring).
 
+    ``bulk`` picks the bulk closure's restitution: ``"jenkins-zhang"`` (default, the effective
+    restitution of :mod:`granwall.continuum.kinetic`) or ``"particles"`` (e_p, friction ignored).
     Returns ``{"run", "y_match", "match", "material", "measured", "results": {name: {...}},
     "solutions": {name: Solution}, "skipped": {name: why}}``.
     """
@@ -163,7 +167,10 @@ def compare_run(run_dir, names=("measured", "jenkins", "paper", "jj", "jj_measur
     if not (1.0 < y_m < Ly - 0.5):
         raise ValueError(f"--y-match {y_m}: outside the cell (allowed 1 < y < Ly - 0.5 = "
                          f"{Ly - 0.5:g})")
-    e_eff = kinetic.effective_restitution(m["particles.e"], m["particles.mu"])
+    if bulk not in BULK:
+        raise ValueError(f"bulk restitution {bulk!r} (allowed: {', '.join(BULK)})")
+    e_eff = (kinetic.effective_restitution(m["particles.e"], m["particles.mu"])
+             if bulk == "jenkins-zhang" else m["particles.e"])
     match = _match_state(prof, y_m)
     guess = _guess(summary, prof, y_m, e_eff)
     row = bc_table.bc_row(summary)

@@ -158,7 +158,7 @@ class Solution:
 def solve(wall: WallCondition, *, e: float, y_m: float, u_m: float, T_m: float, nu_m: float,
           y_w: float = 0.5, gravity: float = 0.0, guess: dict | None = None,
           source_momentum: Callable | None = None, source_energy: Callable | None = None,
-          tol: float = 1e-6, n_nodes: int = 200, max_nodes: int = 100000) -> Solution:
+          tol: float = 1e-6, n_nodes: int = 200, max_nodes: int = 20000) -> Solution:
     """Solve the balances of the module docstring between the wall and the match height.
 
     Parameters
