@@ -149,5 +149,13 @@ def main(args) -> int:
         df = pd.DataFrame(table)
         _atomic(out / "comparison.csv", lambda tmp: df.to_csv(tmp, index=False))
         plots.plot_wall_values(table, out / "wall_values.png")
-        print(f"-> {out / 'comparison.csv'}")
+        summary = compare.campaign_table(table)
+        _atomic(out / "campaign.csv", lambda tmp: pd.DataFrame(summary).to_csv(tmp, index=False))
+        print("median over points (worst): T rms [%], u rms [%], |u_s error| [%], "
+              "|T_wall error| [%]")
+        for rec in summary:
+            print(f"  {rec['bc']:<12} {rec['solved']:>3} solved {rec['failed']:>3} failed  "
+                  + "  ".join(f"{rec[k + '_median']:.3g} ({rec[k + '_max']:.3g})" for k in
+                              ("T_rms_pct", "u_rms_pct", "u_s_pct", "T_wall_pct")))
+        print(f"-> {out / 'comparison.csv'}, {out / 'campaign.csv'}")
     return 0

@@ -204,3 +204,24 @@ def compare_run(run_dir, names=("measured", "jenkins", "paper", "jj", "jj_measur
     return {"run": str(run_dir), "y_match": y_m, "match": match, "material": m,
             "e_eff": e_eff, "measured": measured, "results": results, "solutions": solutions,
             "skipped": skipped, "profiles": prof}
+
+
+def campaign_table(rows: list[dict]) -> list[dict]:
+    """Item 3's table: per wall condition, the scores over the points where it was solved.
+
+    Medians (and the worst point) of the rms errors of T(y) and u(y), in units of the
+    simulation's error and in %, and of |u_s_pred/u_s - 1| and |T_wall_pred/T - 1| in %; the
+    number of points solved and failed.
+    """
+    out = []
+    for name in dict.fromkeys(r["bc"] for r in rows):
+        rr = [r for r in rows if r["bc"] == name]
+        ok = [r for r in rr if r["success"]]
+        rec = {"bc": name, "solved": len(ok), "failed": len(rr) - len(ok)}
+        for key in ("T_rms_sigma", "T_rms_pct", "u_rms_sigma", "u_rms_pct", "u_s_pct",
+                    "T_wall_pct"):
+            v = np.abs([r[key] for r in ok if np.isfinite(r[key])])
+            rec[key + "_median"] = float(np.median(v)) if len(v) else math.nan
+            rec[key + "_max"] = float(np.max(v)) if len(v) else math.nan
+        out.append(rec)
+    return out

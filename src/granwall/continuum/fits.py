@@ -24,6 +24,7 @@ points than constants + 1 is not fitted.
 from __future__ import annotations
 
 import math
+import warnings
 from collections import defaultdict
 
 import numpy as np
@@ -87,7 +88,11 @@ def _fit_one(target, form, s, y, err):
     if target == "S_over_N":
         start[1] = max(float(np.max(y)) * 1.05, 1e-3)
     try:
-        popt, pcov = curve_fit(fn, s, y, p0=start, sigma=err, absolute_sigma=True, maxfev=20000)
+        with warnings.catch_warnings():
+            # an undetermined covariance (dof = 1 fits) shows as inf errors in the record
+            warnings.simplefilter("ignore")
+            popt, pcov = curve_fit(fn, s, y, p0=start, sigma=err, absolute_sigma=True,
+                                   maxfev=20000)
     except (RuntimeError, ValueError):
         return None
     chi2 = float(np.sum(((fn(s, *popt) - y) / err) ** 2))

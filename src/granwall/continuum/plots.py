@@ -31,8 +31,13 @@ def plot_comparison(result: dict, path, title: str | None = None) -> Path:
         ax.plot(v[sel], y[sel], color="0.5", lw=0.8, label="particles")
         ax.set_xlabel(label)
     for name, sol in result["solutions"].items():
+        if not sol.success:       # a failed solve's last iterate is no prediction
+            continue
         c, ls = _STYLE.get(name, ("C7", "-"))
         for ax, v in zip(axes, (sol.nu, sol.T, sol.u)):
+            v = np.where(np.isfinite(v), v, np.nan)
+            if ax is axes[1]:
+                v = np.where(v > 0, v, np.nan)     # log axis
             ax.plot(v, sol.y, color=c, ls=ls, lw=1.3, label=name)
     axes[1].set_xscale("log")
     for ax in axes:
@@ -66,7 +71,10 @@ def plot_wall_values(rows: list[dict], path) -> Path:
             continue
         for ax, meas, pred in ((axes[0], "u_s", "u_s_pred"), (axes[1], "T_wall", "T_wall_pred")):
             x = np.array([r[meas] for r in rr])
-            ax.errorbar(x, [r[pred] for r in rr], xerr=[r[meas + "_err"] for r in rr],
+            yv = np.array([r[pred] for r in rr], dtype=float)
+            if ax is axes[1]:
+                yv = np.where(yv > 0, yv, np.nan)
+            ax.errorbar(x, yv, xerr=[r[meas + "_err"] for r in rr],
                         fmt="o", ms=4, color=c, label=name)
     for ax, label in ((axes[0], "u_s"), (axes[1], "T at the wall")):
         lo, hi = ax.get_xlim()
@@ -75,6 +83,41 @@ def plot_wall_values(rows: list[dict], path) -> Path:
         ax.set_ylabel(f"predicted {label}")
     axes[1].set_xscale("log")
     axes[1].set_yscale("log")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path
+
+
+def plot_specularity(rows: list[dict], path) -> Path:
+    """phi' and e_w against u_s/sqrt(3T), per wall mu, with Li & Benyahia's phi' curves."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import johnson_jackson as jj
+
+    fig, axes = plt.subplots(1, 2, figsize=(8.5, 3.6))
+    mus = sorted({r["wall.mu"] for r in rows})
+    for i, mu in enumerate(mus):
+        rr = sorted((r for r in rows if r["wall.mu"] == mu), key=lambda r: r["u_s_over_sqrt3T"])
+        s = np.array([r["u_s_over_sqrt3T"] for r in rr])
+        c = f"C{i}"
+        axes[0].errorbar(s, [r["phi_prime"] for r in rr], yerr=[r["phi_prime_err"] for r in rr],
+                         fmt="o", ms=4, color=c, label=f"mu = {mu:g}")
+        e_w = np.array([r["e_w"] for r in rr], dtype=float)
+        axes[1].errorbar(s, e_w, yerr=[r["e_w_err"] for r in rr], fmt="o", ms=4, color=c)
+        if np.isfinite(mu):
+            ss = np.linspace(0.0, max(s.max(), 1.0), 200)
+            axes[0].plot(ss, jj.li_benyahia_specularity(ss, mu, rr[0]["wall.e"]), color=c,
+                         lw=1, ls="--")
+    axes[0].set_xlabel("u_s / sqrt(3T)")
+    axes[0].set_ylabel("phi'  (dashed: Li & Benyahia)")
+    axes[1].set_xlabel("u_s / sqrt(3T)")
+    axes[1].set_ylabel("e_w")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
     path = Path(path)
