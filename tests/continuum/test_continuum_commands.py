@@ -116,3 +116,19 @@ def test_continuum_bad_condition_is_one_line(tmp_path, capsys):
     assert main(["continuum", str(run), "--bc", "nonsense"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("granwall: error: --bc:")
+
+
+def test_continuum_option_for_an_unselected_condition_is_an_error(tmp_path, capsys):
+    run = _run_folder(tmp_path / "run")
+    assert main(["continuum", str(run), "--bc", "measured", "--e-w", "0.8"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("granwall: error: --e-w:")
+
+
+def test_bc_netcdf_table(tmp_path):
+    run = _run_folder(tmp_path / "run")
+    assert main(["bc", str(run), "--format", "netcdf"]) == 0
+    ds = xr.open_dataset(run / "bc.nc")
+    assert "phi_prime" in ds and "e_w_err" in ds and ds.sizes["point"] == 1
+    ds.close()
+    assert (run / "bc_fits.json").is_file()

@@ -107,10 +107,17 @@ def main(args) -> int:
         if args.format == "csv":
             _atomic(out, lambda tmp: df.to_csv(tmp, index=False))
         else:
-            ds = df.drop(columns=["point", "error_method"]).to_xarray().rename(index="point")
-            ds = ds.assign_coords(point_folder=("point", df["point"].astype(str).values))
-            ds.attrs.update({"title": "granwall bc: wall boundary conditions",
-                             "errors": note})
+            import json
+
+            import numpy as np
+            import xarray as xr
+            numeric = {c: ("point", df[c].to_numpy(dtype=float)) for c in df.columns
+                       if c not in ("point", "error_method")}
+            ds = xr.Dataset(numeric, coords={"point": np.arange(len(df))})
+            # netCDF classic has no variable-length strings: the folders go in an attribute
+            ds.attrs.update({"title": "granwall bc: wall boundary conditions", "errors": note,
+                             "point_folders": json.dumps(df["point"].astype(str).tolist()),
+                             "error_method": json.dumps(df["error_method"].astype(str).tolist())})
             write_netcdf(out, ds)
         write_json(out.with_name(out.stem + "_fits.json"), {"fits": fitted, "errors": note})
     print(f"{len(rows)} points -> {out} ({note})")

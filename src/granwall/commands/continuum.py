@@ -25,8 +25,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p.add_argument("--bc", default="measured,jenkins,paper,jj,jj_measured,li_benyahia",
                    help=f"comma list of wall conditions, or 'all' ({', '.join(CONDITIONS)})")
     p.add_argument("--y-match", type=float, help="match height [sigma] (default Ly/2)")
-    p.add_argument("--phi-prime", type=float, default=0.5,
-                   help="phi' of the constant Johnson-Jackson condition 'jj' (0.5)")
+    p.add_argument("--phi-prime", type=float,
+                   help="phi' of the constant Johnson-Jackson condition 'jj' (default 0.5)")
     p.add_argument("--e-w", type=float, help="e_w of 'jj' (default: the wall's e)")
     p.add_argument("--refit", metavar="TABLE",
                    help="results table whose refit of Eqs. (25)-(29) condition 'refit' uses")
@@ -97,6 +97,12 @@ def main(args) -> int:
     for opt, v in (("--phi-prime", args.phi_prime), ("--e-w", args.e_w)):
         if v is not None and not (0.0 <= v <= (math.inf if opt == "--phi-prime" else 1.0)):
             return _error(f"{opt}: {v} out of range ({'>= 0' if opt == '--phi-prime' else '0..1'})")
+    for opt, v, needs in (("--phi-prime", args.phi_prime, "jj"), ("--e-w", args.e_w, "jj"),
+                          ("--refit", args.refit, "refit"), ("--fits", args.fits, "fit")):
+        if v is not None and needs not in names:
+            return _error(f"{opt}: only used by wall condition '{needs}', which --bc does not "
+                          f"select (add it to --bc)")
+    phi_prime = 0.5 if args.phi_prime is None else args.phi_prime
     points = _points(run_dir)
     if not points:
         return _error(f"RUN_DIR: {run_dir}: no summary.json with profiles.nc in it or its points")
@@ -118,7 +124,7 @@ def main(args) -> int:
     for point in points:
         try:
             res = compare.compare_run(point, names, y_match=args.y_match,
-                                      phi_prime=args.phi_prime, e_w=args.e_w,
+                                      phi_prime=phi_prime, e_w=args.e_w,
                                       refit_constants=refit_constants, fit_rows=fit_rows,
                                       bulk=args.bulk)
         except ValueError as err:
