@@ -26,7 +26,10 @@ OPENFOAM_NOTE = (
 def add_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "bc", help="wall boundary conditions for a continuum model (u_s, T, nu, phi', e_w)",
-        description=__doc__.split("\n\n")[1])
+        description="Writes one row per point (u_s, T, nu at the wall, S/N, Q/(N sqrt(3T)), the "
+                    "spin, the Johnson-Jackson phi_prime and e_w, each with an _err twin) and "
+                    "fitted forms against u_s/sqrt(3T); with --for, the values in MFIX's or "
+                    "OpenFOAM's input keys with the conditions they hold for.")
     p.add_argument("results", help="a run, series or sweep folder (or its table file)")
     p.add_argument("--format", choices=FORMATS, default="csv", help="table format (csv)")
     p.add_argument("--for", dest="code", choices=CODES,

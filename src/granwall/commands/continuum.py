@@ -20,7 +20,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     from ..continuum.compare import CONDITIONS
     p = subparsers.add_parser(
         "continuum", help="1-D kinetic-theory solution of a run with selectable wall conditions",
-        description=__doc__.split("\n\n")[1])
+        description="Solves the steady 1-D kinetic theory (Lun et al. + Jenkins-Zhang) between "
+                    "the wall and the match height with each selected wall condition and writes "
+                    "the predicted profiles, the wall values predicted against measured, the "
+                    "scores and a figure against the simulated profiles.")
     p.add_argument("run_dir", help="a run folder, or a series or sweep folder (every point)")
     p.add_argument("--bc", default="measured,jenkins,paper,jj,jj_measured,li_benyahia",
                    help=f"comma list of wall conditions, or 'all' ({', '.join(CONDITIONS)})")
