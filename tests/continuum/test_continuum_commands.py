@@ -55,7 +55,7 @@ def test_table_reproduces_the_measured_stress_and_flux():
 
 def _run_folder(path, S=1e-3, Q=3e-4):
     """A run whose profiles are the continuum's own solution for the measured S and Q."""
-    y_m, u_m, T_m, nu_m = LY / 2, 0.9, 0.02, 0.08
+    u_m, T_m, nu_m = 0.9, 0.02, 0.08
     e_eff = kinetic.effective_restitution(E, MU)
     sol = solver.solve(solver.fixed(S, Q), e=e_eff, y_m=LY / 2 + 1.0, u_m=u_m, T_m=T_m,
                        nu_m=nu_m)

@@ -1,5 +1,4 @@
 """The Couette solver: a manufactured solution, the elastic frictionless unsheared limit, S uniform."""
-import math
 
 import numpy as np
 import pytest

@@ -70,7 +70,7 @@ def code_input(rows, code: str) -> str:
                     f"{_fmt(math.degrees(math.atan(row['wall.mu'])))}) would give PHIP = "
                     f"{_fmt(row['phi_prime_li_benyahia'])} here"]
     else:
-        out += [f"// granwall bc: Johnson-Jackson wall values, OpenFOAM keys", f"// {OPENFOAM_NOTE}"]
+        out += ["// granwall bc: Johnson-Jackson wall values, OpenFOAM keys", f"// {OPENFOAM_NOTE}"]
         for row in rows:
             out += [f"// point {row['point']}: holds for {_holds(row)}",
                     "// U.<phase>:      type JohnsonJacksonParticleSlip;",

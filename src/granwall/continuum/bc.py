@@ -33,8 +33,6 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-import numpy as np
-
 from ..io import read_json
 from . import johnson_jackson as jj
 from . import kinetic
