@@ -13,7 +13,7 @@ and ``rho_p`` the material density:
     Q = S u - (pi sqrt(3) / 4) (1 - e_w^2) rho_p (nu / nu_max) g0(nu) T^(3/2)              (JJ-Q)
 
 How the codes write them (read from their sources; no code copied)
------------------------------------------------------------------
+------------------------------------------------------------------
 MFIX (CurtinIDS/mfix at aa5da90, a copy of MFIX 2016-1):
 
 - ``model/calc_grbdry.f`` l. 1177-1183: ``F_2 = PHIP sqrt(3 Theta) pi ROs EPS g0 / (6 (1 -
