@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 __all__ = ["SummaryKey", "KEYS", "OPTIONAL", "RUN_TABLE", "SHOW_TABLE", "lookup", "written_keys",
-           "label", "SECTIONS"]
+           "label", "attrs", "SECTIONS"]
 
 
 @dataclass(frozen=True)
@@ -224,6 +224,13 @@ def written_keys(include_optional: bool = True) -> set[str]:
         if k.has_error:
             out.add(k.key + "_err")
     return out
+
+
+def attrs(key: str) -> dict[str, str]:
+    """netCDF/CF-style attributes of ``key``: ``units``, ``long_name`` (meaning and equation)."""
+    k = lookup(key)
+    long_name = k.meaning + (f", {k.equation}" if k.equation else "")
+    return {"units": k.units or "1", "long_name": long_name}
 
 
 def label(key: str) -> str:

@@ -37,5 +37,7 @@ def test_lookup_and_error_twins():
     with pytest.raises(KeyError):
         summary_keys.lookup("no_such_key")
     assert summary_keys.label("N") == "normal stress, Eq. (16) [m T0/sigma^3]"
+    assert summary_keys.attrs("r") == {"units": "1",
+                                       "long_name": "normalized slip g0/sqrt(3T), Eq. (14)"}
     for k in summary_keys.RUN_TABLE + summary_keys.SHOW_TABLE:
         summary_keys.lookup(k)

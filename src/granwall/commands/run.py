@@ -172,9 +172,9 @@ def main(args) -> int:
             raise UsageError(f"--resume {out}: no checkpoint {out / CHECKPOINT_FILE} (a run "
                              "folder written by granwall run)")
         ck = read_checkpoint(out / CHECKPOINT_FILE)  # verified before anything is written
-        if ck.config is None:
+        if ck.config is None or ck.progress is None or ck.phases is None:
             raise UsageError(f"--resume {out}: {out / CHECKPOINT_FILE} holds a state only, not "
-                             "a run to resume")
+                             "a run to resume (no config, progress or phases)")
         new = None
         if changes:
             from .. import config as config_mod
