@@ -40,7 +40,6 @@ import os
 import shutil
 import signal
 import socket
-import threading
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -266,19 +265,10 @@ def local_client(workers: Optional[int] = None):
     os.environ.setdefault("NUMBA_NUM_THREADS", "1")
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     n = workers or os.cpu_count() or 1
-    # workers spawned while SIGINT is ignored keep ignoring it (Python installs its Ctrl-C
-    # handler only where SIGINT is not ignored): the terminal's Ctrl-C reaches the whole
-    # process group, and only this process should act on it (it closes the cluster)
-    ignore = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGINT, signal.SIG_IGN) if ignore else None
-    try:
-        # the scheduler's HTTP server on any free port: with None it still takes 8787, and a
-        # second cluster on the machine (another sweep, a test) then warns and moves
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=":0")
-    finally:
-        if ignore:
-            signal.signal(signal.SIGINT, old)
+    # the scheduler's HTTP server on any free port: with None it still takes 8787, and a second
+    # cluster on the machine (another sweep, a test) then warns and moves
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=":0")
     return Client(cluster)
 
 
@@ -306,10 +296,11 @@ def run_sweep(matrix: Matrix, out, *, scheduler: Optional[str] = None, client=No
     SIGINT and SIGTERM (see :mod:`granwall.interrupts`) cancel what is queued, close the local
     cluster, write the table of what is done and raise :class:`~granwall.interrupts.Interrupted`;
     running the same sweep again continues from there (a point that was running resumes from
-    its last checkpoint). Local workers ignore the terminal's Ctrl-C (only this process acts on
-    it), and while they run, everything written to the process's stderr (dask's logs, the
-    workers' output) goes to ``out/dask.log``; the progress bar and granwall's messages stay on
-    the terminal. Holds the folder's lock (:mod:`granwall.lock`) for the whole sweep.
+    its last checkpoint). While the workers run, everything written to the process's stderr
+    (dask's logs, the workers' output) goes to ``out/dask.log``; the progress bar and
+    granwall's messages stay on the terminal (a terminal's Ctrl-C also reaches the workers:
+    they end, and what they print is in that log). Holds the folder's lock
+    (:mod:`granwall.lock`) for the whole sweep.
     """
     from .interrupts import install
     from .lock import hold

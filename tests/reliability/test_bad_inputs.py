@@ -17,6 +17,12 @@ def _file(tmp, name, text):
     return p
 
 
+def _point(tmp):
+    (tmp / "s" / "point_000").mkdir(parents=True)
+    (tmp / "s" / "point_000" / "point.json").write_text("{}")
+    return tmp / "s"
+
+
 def _matrix(tmp, extra, axes='"wall.mu" = [0.1, 0.2]'):
     return _file(tmp, "m.toml", extra + "\n" + MATRIX + "[axes]\n" + axes + "\n")
 
@@ -149,6 +155,17 @@ CASES = [
     ("report --figures 40", lambda t: ["report", "--figures", "40"], ["--figures"]),
     ("report --no-run of a missing folder",
      lambda t: ["report", "--no-run", "--results", t / "nope", "--out", t / "rep"], ["--results"]),
+    ("series into a folder with a damaged point.json",
+     lambda t: ["series", "--shear", "1", "--out", _point(t)], ["point.json"]),
+    ("run --out onto a sweep folder", lambda t: ["run", "--out", _file(t, "plan.json", "{}").parent],
+     ["--out", "sweep", "--force"]),
+    ("show --plot of a damaged profiles.nc",
+     lambda t: ["show", _file(t, "summary.json", "{}").parent, "--plot"]
+     if _file(t, "profiles.nc", "junk") else [],
+     ["profiles.nc", "not a readable"]),
+    ("report --no-run --workers",
+     lambda t: ["report", "--no-run", "--results", t, "--workers", "2", "--out", t / "rep"],
+     ["--workers", "--no-run"]),
     # ---- the command line itself
     ("no command", lambda t: [], ["COMMAND"]),
     ("unknown command", lambda t: ["runn"], ["runn"]),
@@ -253,3 +270,26 @@ def test_negative_values_need_no_equals_sign(tmp_path, capsys, monkeypatch):
     rc, _, err = call(["series", "--gravity", "-0.01,0", "--out", tmp_path / "s", *TINY], capsys)
     assert rc == 0, err
     assert seen["values"] == [-0.01, 0.0]
+
+
+def test_a_case_larger_than_the_machine_is_refused_with_its_estimate(monkeypatch, capsys,
+                                                                     tmp_path):
+    from granwall import resources
+    monkeypatch.setattr(resources, "physical_memory", lambda: 2**30)  # a 1 GiB machine
+    rc, _, err = call(["run", "--set", "cell.Lx=1000", "--set", "cell.Lz=1000", "--out",
+                       tmp_path / "o"], capsys)
+    assert_user_error(rc, err, "cell", "spheres", "GiB", "more than this machine's 1 GiB")
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_run_fault_is_its_diagnosis_and_exit_1(monkeypatch, capsys, tmp_path):
+    from granwall.faults import RunFault
+    from granwall.protocol import CaseRun
+
+    def fault(self, progress_bar=True):
+        raise RunFault("sphere 7 has a non-finite velocity at t = 1.5")
+    monkeypatch.setattr(CaseRun, "run", fault)
+    rc, _, err = call(["run", "--out", tmp_path / "o", "--quiet", *TINY], capsys)
+    lines = err.strip().splitlines()
+    assert rc == 1 and len(lines) == 1 and "Traceback" not in err
+    assert "the run stopped" in lines[0] and "sphere 7" in lines[0]

@@ -194,3 +194,29 @@ def test_a_stale_lock_of_a_dead_process_is_taken_over_with_a_message(tmp_path, c
     text = capsys.readouterr().out
     assert "taking over the stale lock" in text and str(dead.pid) in text and "is gone" in text
     assert lock.holder(out) is None
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_line(tmp_path):
+    """A terminal's Ctrl-C signals every process of the foreground group, workers included:
+    only the sweep acts on it (its workers ignore SIGINT), and their noise stays in dask.log."""
+    matrix = tmp_path / "m.toml"
+    matrix.write_text(MATRIX.replace("measure = 10", "measure = 60"))
+    out = tmp_path / "out"
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen([sys.executable, "-m", "granwall", "sweep", str(matrix), "--out",
+                             str(out), "--workers", "2", "--quiet"], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    _wait_for(proc, lambda: any((out / "points").glob("*/state.npz"))
+              if (out / "points").is_dir() else False, timeout=180)
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    _one_line(err, "interrupted by SIGINT", "resume with: granwall sweep")
+    log = (out / "dask.log").read_text()
+    assert "KeyboardInterrupt" not in log, log[-2000:]  # no worker took the Ctrl-C
