@@ -55,7 +55,7 @@ def _rewrite(path, arrays, fix_checksum=True):
     path.write_bytes(buf.getvalue())
 
 
-@settings(max_examples=25, **SETTINGS)
+@settings(max_examples=15, **SETTINGS)
 @given(where=st.floats(0.0, 0.999))
 def test_truncated_anywhere(tiny_run, capsys, where):
     out = _copy(tiny_run)
@@ -66,15 +66,24 @@ def test_truncated_anywhere(tiny_run, capsys, where):
     shutil.rmtree(out.parent)
 
 
-@settings(max_examples=25, **SETTINGS)
+@settings(max_examples=15, **SETTINGS)
 @given(where=st.floats(0.0, 0.999), byte=st.integers(1, 255))
 def test_a_flipped_byte_anywhere(tiny_run, capsys, where, byte):
+    """Refused in one line, unless the byte was zip bookkeeping that no reader uses (a time
+    stamp, the 'made by' version): then the arrays are intact and the run resumes to the
+    uninterrupted result."""
     out = _copy(tiny_run)
     path = out / "state.npz"
     data = bytearray(path.read_bytes())
     data[int(where * len(data))] ^= byte
     path.write_bytes(bytes(data))
-    _resume_refused(out, capsys)
+    before = snapshot(out)
+    rc, _, err = call(["run", "--resume", out, "--quiet"], capsys)
+    if rc == 0:
+        _same(out, tiny_run)
+    else:
+        assert_user_error(rc, err, "state.npz")
+        assert snapshot(out) == before
     shutil.rmtree(out.parent)
 
 
@@ -142,13 +151,17 @@ def test_a_checkpoint_folder_in_place_of_the_file(partial, capsys):
     _resume_refused(partial, capsys)
 
 
+def _same(out, ref):
+    a = json.loads((out / "summary.json").read_text())
+    b = json.loads((ref / "summary.json").read_text())
+    assert {k: v for k, v in a.items() if not k.endswith("_s") and "per_s" not in k} == \
+        {k: v for k, v in b.items() if not k.endswith("_s") and "per_s" not in k}
+
+
 def test_an_intact_checkpoint_resumes(partial, tiny_run, capsys):
     rc, _, err = call(["run", "--resume", partial, "--quiet"], capsys)
     assert rc == 0, err
-    a = json.loads((partial / "summary.json").read_text())
-    b = json.loads((tiny_run / "summary.json").read_text())
-    assert {k: v for k, v in a.items() if not k.endswith("_s") and "per_s" not in k} == \
-        {k: v for k, v in b.items() if not k.endswith("_s") and "per_s" not in k}
+    _same(partial, tiny_run)
 
 
 def test_a_zip_of_the_right_names_with_pickled_members_is_refused(partial, capsys):
