@@ -21,7 +21,7 @@ import numpy as np
 
 from ..config import RunConfig
 from ..kernels.layout import (M_G, M_PART_BETA0, M_PART_E, M_PART_MU, M_U, M_WALL_BETA0,
-                              M_WALL_E, M_WALL_MU, N_MATERIAL)
+                              M_WALL_E, M_WALL_MU, N_IMPACT_COLS, N_MATERIAL)
 from ..state import State
 
 #: renumber the spheres by cell at each advance above this many (memory locality: without it the
@@ -81,6 +81,8 @@ class EngineBase:
         ``max_iterations`` iterations of one chunk); returns the impact records, (k, 20)."""
         chunks = []
         n_impacts = int(n_impacts)
+        if n_impacts <= 0 or until <= self.state.time or max_iterations == 0:
+            return np.zeros((0, N_IMPACT_COLS))  # nothing to do: the state is left untouched
         while True:
             got = self._advance_once(n_impacts, max_iterations, until)
             chunks.append(got)
