@@ -128,8 +128,17 @@ class Init(_Section):
                                description="rms of the initial random velocities [sqrt(T0)]")
 
 
+class Output(_Section):
+    """Extra files a run writes."""
+
+    trajectory_every: int = Field(
+        0, ge=0, le=10**9,
+        description="realizations of the measured phase between two frames of trajectory.gsd "
+                    "(0: no trajectory), >= 0")
+
+
 class RunConfig(_Section):
-    """A complete run. Sections: wall, particles, cell, flow, run, measure, init."""
+    """A complete run. Sections: wall, particles, cell, flow, run, measure, init, output."""
 
     wall: Material = Field(default_factory=Material)
     particles: Particles = Field(default_factory=Particles)
@@ -138,6 +147,7 @@ class RunConfig(_Section):
     run: Run = Field(default_factory=Run)
     measure: Measure = Field(default_factory=Measure)
     init: Init = Field(default_factory=Init)
+    output: Output = Field(default_factory=Output)
 
     @model_validator(mode="after")
     def _check_run_length(self) -> "RunConfig":

@@ -55,12 +55,16 @@ def default_observers(cfg: RunConfig) -> list:
     if cfg.measure.histogram_impacts > 0:
         obs.append(ImpactHistogram.from_config(cfg))
     for factory in OBSERVER_FACTORIES:
-        obs.append(factory(cfg))
+        o = factory(cfg)
+        if o is not None:       # None: not wanted by this config
+            obs.append(o)
     return obs
 
 
-#: callables cfg -> observer, appended to every run (profiles and histograms register here)
+#: callables cfg -> observer or None, appended to every run
 OBSERVER_FACTORIES: list[Callable] = []
+from .measure.trajectory import TrajectoryWriter  # noqa: E402
+OBSERVER_FACTORIES.append(TrajectoryWriter.from_config)
 
 
 @dataclass
@@ -123,6 +127,9 @@ class CaseRun:
         if [p[0] for p in self.phases].count("measure") != 1:
             raise ValueError("a run needs exactly one 'measure' phase")
         self.observers = default_observers(cfg)
+        for obs in self.observers:   # observers that write as they go need the folder now
+            if self.out is not None and hasattr(obs, "bind"):
+                obs.bind(self.out)
         self.engine = make_engine(cfg, self.state)
         self.progress = Progress()
         n = self.state.n
