@@ -3,7 +3,8 @@
 ``draw(number, results)`` reads the campaigns a figure needs (``campaigns/figNN.toml``, run with
 :func:`granwall.figures.campaigns.ensure`) and returns a
 :class:`~granwall.figures.plot.FigureResult`; ``make(number, ...)`` runs what is missing, draws,
-and saves ``figNN.png`` and ``figNN.svg``. The registry :data:`FIGURES` says, for each figure,
+and saves ``figNN.png`` (200 dpi), ``figNN.svg`` and ``figNN.pdf`` (``figNN.quick.*`` for a
+preview, stamped as one). The registry :data:`FIGURES` says, for each figure,
 which function draws it and which campaigns it reads.
 """
 from __future__ import annotations
@@ -15,9 +16,10 @@ from .campaigns import DEFAULT_RESULTS, QUICK, QuickSettings, ensure, folder
 from .data import Campaign, FigureData
 from .plot import FigureResult
 from .registry import FIGURES, FigureSpec, campaigns_needed
+from .style import FORMATS, PNG_DPI
 
 __all__ = ["FIGURES", "FigureSpec", "FigureResult", "FigureData", "Campaign", "draw", "make",
-           "load_data", "save", "QuickSettings"]
+           "load_data", "save", "image_name", "QuickSettings"]
 
 
 def load_data(names, results=DEFAULT_RESULTS, quick: Optional[bool] = None) -> FigureData:
@@ -35,21 +37,89 @@ def load_data(names, results=DEFAULT_RESULTS, quick: Optional[bool] = None) -> F
     return FigureData(out)
 
 
+def preview_length(data: FigureData) -> Optional[float]:
+    """Wall collisions per particle measured in the previews among ``data`` (the shortest), or
+    None when every campaign read is a full run."""
+    import numpy as np
+    lengths = []
+    for c in data.campaigns.values():
+        if c is not None and c.quick and "run.measure" in c.table:
+            lengths += [float(v) for v in np.asarray(c.table["run.measure"], dtype=float)
+                        if np.isfinite(v)]
+    if any(c is not None and c.quick for c in data.campaigns.values()):
+        return min(lengths) if lengths else float("nan")
+    return None
+
+
 def draw(number: int, results=DEFAULT_RESULTS, quick: Optional[bool] = None,
          data: Optional[FigureData] = None) -> FigureResult:
+    """Draw figure ``number`` from saved results: the figure, its rows marked with the claims
+    of the paper that cover them (:mod:`granwall.figures.claims`), their scores, and a
+    "preview" stamp when it reads a preview campaign."""
+    from .claims import CLAIMS, NOTES, score
+    from .style import stamp_preview
     spec = FIGURES[int(number)]
     data = data or load_data(spec.campaigns, results, quick)
-    return spec.draw(data)
+    res = spec.draw(data)
+    res.scores = score(res.rows, CLAIMS.get(int(number), ()))
+    if res.scores:
+        mark_claims(res)
+    if int(number) in NOTES:
+        res.notes.append(NOTES[int(number)])
+    res.preview = preview_length(data)
+    if res.preview is not None:
+        stamp_preview(res.fig, res.preview)
+    return res
 
 
-def save(result: FigureResult, out_dir, number: int, formats=("png", "svg")) -> list[Path]:
-    """Write ``figNN.png`` / ``figNN.svg`` (``formats``) in ``out_dir``."""
+def mark_claims(res: FigureResult) -> None:
+    """Show on the figure which points the paper makes a claim about: a black dot inside each
+    scored symbol, and ", no claim in the paper" after the legend entry of a series none of
+    whose points is scored (the legend is rebuilt beside the axes)."""
+    from .claims import NO_CLAIM
+    from .style import legend, plain
+    ax = res.fig.axes[0]
+    scored = [r["_xy"] for r in res.rows if r.get("claim", NO_CLAIM) != NO_CLAIM and "_xy" in r]
+    if scored:
+        x, y = zip(*scored)
+        ax.plot(x, y, ".", color="k", ms=3, zorder=5,
+                label="scored against the paper's claim (dot)")
+    unclaimed = {}
+    for r in res.rows:
+        unclaimed.setdefault(r.get("case"), True)
+        if r.get("claim", NO_CLAIM) != NO_CLAIM:
+            unclaimed[r.get("case")] = False
+    for cont in ax.containers:
+        lab = cont.get_label()
+        if lab and not lab.startswith("_") and unclaimed.get(plain(lab)):
+            cont.set_label(f"{lab}, {NO_CLAIM}")
+    fig_legend = bool(res.fig.legends)
+    for leg in list(res.fig.legends):
+        leg.remove()
+    if fig_legend:
+        legend(ax, right_axis=False)
+    elif ax.get_legend() is not None:
+        ax.get_legend().remove()
+        legend(ax, where="below")
+
+
+def image_name(number: int, ext: str, preview: bool) -> str:
+    """``figNN.EXT``, or ``figNN.quick.EXT`` for a preview (which never takes the full name)."""
+    return f"fig{int(number):02d}{'.quick' if preview else ''}.{ext}"
+
+
+def save(result: FigureResult, out_dir, number: int, formats=FORMATS) -> list[Path]:
+    """Write ``figNN.png`` (200 dpi), ``.svg`` and ``.pdf`` (``formats``) in ``out_dir``;
+    ``figNN.quick.*`` when the figure is a preview."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in formats:
-        p = out_dir / f"fig{number:02d}.{ext}"
-        result.fig.savefig(p, dpi=130 if ext == "png" else None, bbox_inches="tight")
+        p = out_dir / image_name(number, ext, result.preview is not None)
+        tmp = p.with_name(f".{p.name}.tmp")
+        result.fig.savefig(tmp, format=ext, dpi=PNG_DPI if ext == "png" else None,
+                           bbox_inches="tight", pad_inches=0.05)
+        tmp.replace(p)          # atomic: a reader never sees half an image
         paths.append(p)
     return paths
 
@@ -57,9 +127,10 @@ def save(result: FigureResult, out_dir, number: int, formats=("png", "svg")) -> 
 def make(number: int, results=DEFAULT_RESULTS, *, quick: bool = False,
          overrides: Optional[list] = None, settings: QuickSettings = QUICK,
          workers: Optional[int] = None, out_dir=None, progress_bar: bool = True):
-    """Run the campaigns of a figure if their results are missing, draw it, save PNG and SVG.
+    """Run the campaigns of a figure if their results are missing, draw it, save PNG, SVG, PDF.
 
-    Returns ``(result, [png, svg])``; images go to ``out_dir`` (default ``results/figures``).
+    Returns ``(result, paths)``; images go to ``out_dir`` (default ``results/figures``), named
+    ``figNN.*`` from full runs and ``figNN.quick.*`` from previews (``quick=True``).
     """
     spec = FIGURES[int(number)]
     for name in spec.campaigns:

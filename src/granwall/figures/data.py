@@ -22,10 +22,12 @@ CONFIG_COLUMNS = ("cell.Lx", "cell.Ly", "cell.Lz", "cell.volume_fraction", "run.
                   "run.tolerance", "run.seed", "run.settle", "run.steady", "run.measure", "particles.e", "particles.mu", "particles.beta0")
 
 #: how an input is written in a legend
-SYMBOLS = {"wall.e": "e", "wall.mu": "μ", "wall.beta0": "β₀", "cell.Ly": "L_y/σ",
-           "cell.Lx": "L_x/σ", "cell.Lz": "L_z/σ", "cell.volume_fraction": "ν̄",
-           "particles.e": "eᵖ", "particles.mu": "μᵖ", "particles.beta0": "β₀ᵖ",
-           "flow.gravity": "φσ/T₀", "flow.shear": "U/√T₀", "run.seed": "seed"}
+SYMBOLS = {"wall.e": r"$e$", "wall.mu": r"$\mu$", "wall.beta0": r"$\beta_0$",
+           "cell.Ly": r"$L_y/\sigma$", "cell.Lx": r"$L_x/\sigma$", "cell.Lz": r"$L_z/\sigma$",
+           "cell.volume_fraction": r"$\bar{\nu}$", "particles.e": r"$e^p$",
+           "particles.mu": r"$\mu^p$", "particles.beta0": r"$\beta_0^p$",
+           "flow.gravity": r"$\phi\sigma/T_0$", "flow.shear": r"$U/\sqrt{T_0}$",
+           "run.seed": "seed"}
 #: value of a field in the default case (interior properties default to the wall's)
 DEFAULTS = {"cell.Ly": 5.9, "cell.Lx": 5.9, "cell.Lz": 5.9, "cell.volume_fraction": 0.30,
             "flow.gravity": 0.0}
@@ -33,9 +35,9 @@ DEFAULTS = {"cell.Ly": 5.9, "cell.Lx": 5.9, "cell.Lz": 5.9, "cell.volume_fractio
 
 def fmt_value(v) -> str:
     if isinstance(v, float) and math.isinf(v):
-        return "∞"
+        return r"$\infty$"
     if isinstance(v, str) and v in ("inf", "Infinity"):
-        return "∞"
+        return r"$\infty$"
     if isinstance(v, float):
         return f"{v:g}"
     return str(v)

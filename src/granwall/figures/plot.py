@@ -7,7 +7,9 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
+from . import style
 from .data import finite
+from .style import PANEL
 
 #: the paper's symbols in caption order: squares, diamonds, circles, triangles, then the rest
 MARKERS = ("s", "D", "o", "^", "v", "x", "+", "*", "P", "<")
@@ -27,13 +29,18 @@ class FigureResult:
     notes: list = field(default_factory=list)
     n_cases: int = 0
     reference: str = ""     # what ``dev`` is measured against
+    scores: list = field(default_factory=list)   # claims.Score of each claim of the figure
+    preview: Optional[float] = None   # wall collisions per particle of a preview, else None
 
 
-def new_figure(ncols: int = 1, width: float = 6.4, height: float = 4.8, projection=None):
-    import matplotlib
-    matplotlib.use("Agg", force=False)
+def new_figure(ncols: int = 1, width: float = PANEL[0], height: float = PANEL[1],
+               projection=None):
+    """A figure of ``ncols`` panels in the package style (constrained layout, so the legends
+    beside the axes get their room)."""
+    style.apply()
     from matplotlib.figure import Figure
-    fig = Figure(figsize=(width * ncols / (1 if ncols == 1 else 1.25), height))
+    fig = Figure(figsize=(width * (1 if ncols == 1 else 0.7 * ncols), height + (0.8 if ncols > 1 else 0)),
+                 layout="constrained")
     if projection:
         axes = [fig.add_subplot(1, ncols, k + 1, projection=projection) for k in range(ncols)]
     else:
@@ -64,12 +71,12 @@ def points(ax, k: int, x, y, xerr=None, yerr=None, label: str = "", filled=None,
     m = marker or MARKERS[k % len(MARKERS)]
     c = COLORS[k % len(COLORS)]
     ax.errorbar(x[ok], y[ok], yerr=yerr[ok], xerr=None if xerr is None else xerr[ok],
-                fmt=m, mfc="none", mec=c, ecolor=c, color=c, ms=6, capsize=2, lw=0,
-                elinewidth=0.8, label=label)
+                fmt=m, mfc="none", mec=c, ecolor=c, color=c, ms=5, capsize=2, lw=0,
+                elinewidth=0.8, mew=0.9, label=label)
     if filled is not None:
         f = np.asarray(filled, dtype=bool) & ok
         if f.any():
-            ax.plot(x[f], y[f], m, color=c, ms=6, lw=0)
+            ax.plot(x[f], y[f], m, color=c, ms=5, lw=0)
     if connect and ok.sum() > 1:
         xs, ys = x[ok], y[ok]
         ax.plot(xs, ys, "-", color=c, lw=0.6, alpha=0.5)
@@ -97,6 +104,11 @@ def r_grid(df_list, lo=0.0, default_hi=2.5, n=200):
     return np.linspace(lo, hi, n)
 
 
+#: columns of every table row: the wall's properties, the cell height and the sliding fraction
+PROPERTIES = (("e", "wall.e"), ("mu", "wall.mu"), ("beta0", "wall.beta0"), ("Ly", "cell.Ly"),
+              ("sliding", "sliding_fraction"))
+
+
 def rows_for(label: str, df, x: str, y: str, reference: Optional[Callable] = None,
              ref_name: str = "", extra: Optional[dict] = None) -> list[dict]:
     """Table rows for one case: x, measured y +- err, reference value and deviation in errors."""
@@ -107,8 +119,11 @@ def rows_for(label: str, df, x: str, y: str, reference: Optional[Callable] = Non
     for k in range(len(df)):
         if not (math.isfinite(xs[k]) and math.isfinite(ys[k])):
             continue
-        r = {"case": label, "U": float(col(df, "flow.shear")[k]), x: xs[k], f"{x}_err": xe[k],
+        r = {"case": style.plain(label), "U": float(col(df, "flow.shear")[k]), x: xs[k], f"{x}_err": xe[k],
              y: ys[k], f"{y}_err": es[k]}
+        for short, name in PROPERTIES:      # what the claims' regimes are read from
+            r[short] = float(col(df, name)[k])
+        r["_xy"] = (xs[k], ys[k])           # where the point is drawn (not a table column)
         if reference is not None:
             r[ref_name or "reference"] = float(ref[k])
             r["dev"] = float((ys[k] - ref[k]) / es[k]) if es[k] > 0 and math.isfinite(ref[k]) \
@@ -119,11 +134,13 @@ def rows_for(label: str, df, x: str, y: str, reference: Optional[Callable] = Non
     return out
 
 
-def finish(ax, xlabel: str, ylabel: str, legend: bool = True, loc="best"):
+def finish(ax, xlabel: str, ylabel: str, legend: bool = True, right_axis: bool = False,
+           where: str = "right"):
+    """Axis labels and the framed legend beside the axes (:func:`granwall.figures.style.legend`)."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
-    if legend and ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=7, loc=loc, frameon=False)
+    if legend:
+        style.legend(ax, right_axis=right_axis, where=where)
 
 
 def summarize_dev(rows: Sequence[dict]) -> str:

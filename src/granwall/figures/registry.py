@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
+from . import cell
 from . import nearwall as nw
 from . import wall as w
 
@@ -28,12 +29,14 @@ def _s(n, draw, campaigns, x, y, caption):
 
 XR, SN, R, Q = w.XR, w.Y_SN, w.Y_R, w.Y_Q
 FIGURES = {s.number: s for s in [
-    _s(1, nw.fig01, (), "x/σ", "z/σ", "The periodic Couette cell: spheres (blue) between the flat "
+    _s(1, cell.fig01, ["fig22"], r"$x/\sigma$", r"$z/\sigma$", "The periodic Couette cell: spheres (blue) between the flat "
        "frictional bottom wall and the top wall, whose hemispheres (grey) form a 2-D elastic gas at "
        "T0 sliding at U (arrow). Default cell, 5.9σ cube, ν̄ = 0.30, ν̄0 = 0.57."),
     _s(2, w.fig02, ["fig02"], XR, SN, "Dynamic friction S/N against the normalized slip r for "
        "e = 0.9, β0 = 0 and μ = 0.1-0.4; solid: the paper's fit, Eq. (25); dashed: Jenkins' "
-       "no-sliding (oblique, Eq. 20) and all-sliding (horizontal, S/N = μ) limits; right axis R."),
+       "no-sliding (oblique, Eq. 20) and all-sliding (horizontal, S/N = μ) limits. The right-hand "
+       "axis reads the same points as the stress ratio R = (7/2)(1+e)/(1+β0) S/N of Eq. (24) "
+       "(R = 6.65 S/N here), whose no-sliding limit is R = 3r/2."),
     _s(3, w.fig03, ["fig03"], XR, R, "Normalized stress ratio R against r for μ = 0.3, β0 = 0 and "
        "e = 1, 0.9, 0.7, 0.5, with Eq. (25) and Jenkins' limits (R = 3r/2 and R = μ̄0)."),
     _s(4, w.fig04, ["fig04"], XR, R, "R against r for e = 0.9, μ = 0.4 and β0 = 0, 0.2, 0.4, "
@@ -53,10 +56,10 @@ FIGURES = {s.number: s for s in [
        "Eq. (28) for μ = 0.5; thin lines join the points in run order."),
     _s(12, w.fig12, ["fig02", "fig12"], XR, w.Y_SPIN, "Mean spin of the spheres at the wall, "
        "|⟨ω_z⟩0|(σ/2)/√(3T), against r for μ = 0.1-0.4 and ∞ (e = 0.9, β0 = 0)."),
-    _s(13, w.fig13, ["fig13"], "g₀/√(3T) and ⟨c⟩₀/√(3T)", SN, "High friction (e = 0.8, μ = ∞, "
+    _s(13, w.fig13, ["fig13"], w.X13, SN, "High friction (e = 0.8, μ = ∞, "
        "β0 = 0.8): S/N against the slip of the contact point (squares) and against the mean "
        "velocity of the centres at the wall (circles); filled: lower branch (after r peaks)."),
-    _s(14, w.fig14, ["fig13"], "⟨ν⟩_{σ/2}", "N σ³/(m T)", "Normal stress (scaled by the wall "
+    _s(14, w.fig14, ["fig13"], w.X14, w.Y14, "Normal stress (scaled by the wall "
        "temperature) against the mass-averaged volume fraction at σ/2, conditions of Fig. 13."),
     _s(15, w.fig15, ["fig15"], XR, SN, "S/N at high friction (μ = ∞, e = 0.9) for β0 = 0, 0.2, "
        "0.5, 0.8; dashed: Eq. (25) for β0 = 0 and 0.8; dotted: Jenkins' no-sliding limit."),
@@ -71,28 +74,30 @@ FIGURES = {s.number: s for s in [
        "of Fig. 17."),
     _s(21, w.fig21, ["fig02", "fig12"], XR, w.Y_TAU, "Ratio of the rotational to the "
        "translational temperature at the wall against r, μ = 0.1-0.4 and ∞."),
-    _s(22, nw.fig22, ["fig22"], "C_y/√(3T)", "φ (C_x = C_z = 0)", "Section C_x = C_z = 0 of the "
+    _s(22, nw.fig22, ["fig22"], nw.X22, nw.Y22, "Section C_x = C_z = 0 of the "
        "normalized velocity distribution of the spheres hitting the wall (before and after impact), "
        "e = 0.9, μ = 0.3, β0 = 0, r ≈ 0.65; dashed: Maxwellian; arrows: Jenkins' δ distribution."),
-    _s(23, nw.fig23, ["fig22"], "C_x/√(3T), C_z/√(3T)", "φ (C_y/√(3T) = -0.57)", "Sections of φ "
+    _s(23, nw.fig23, ["fig22"], nw.X23, nw.Y23, "Sections of φ "
        "along C_x and along C_z through C_y/√(3T) = -0.57, conditions of Fig. 22."),
-    _s(24, nw.fig24, ["fig24"], "normalized slip r = g₀/√(3T)", "anisotropy at the wall",
+    _s(24, nw.fig24, ["fig24"], XR, nw.Y24,
        "Anisotropies at the wall: ⟨C_xC_y⟩/tr⟨CC⟩ (μ = 0.3, e = 0.9 and 0.7) and "
        "⟨Ω_xΩ_x⟩/tr⟨ΩΩ⟩ (e = 0.9, μ = 0.9, 0.3, ∞); dashed: isotropy."),
-    _s(25, nw.fig25, ["fig22"], "y/σ", "normalized second moments", "Profiles of the "
+    _s(25, nw.fig25, ["fig22"], nw.X_Y, nw.Y25, "Profiles of the "
        "mass-averaged second moments of the velocity and spin fluctuations over 3T, Fig. 22 point."),
-    _s(26, nw.fig26, ["fig22"], "y/σ", "⟨ν⟩ (a)", "Volume fraction profiles, Fig. 22 point: (a) "
+    _s(26, nw.fig26, ["fig22"], nw.X_Y, nw.Y26A, "Volume fraction profiles, Fig. 22 point: (a) "
        "mass average; (b) center average and the HAB prediction matched at y = σ/2."),
-    _s(27, nw.fig27, ["fig27"], "⟨=ν=⟩₂ (second peak)", "⟨=ν=⟩_{σ/2} (first peak)", "First "
-       "against second peak of the center-averaged volume fraction; line: HAB, Eqs. (35)-(36)."),
-    _s(28, nw.fig28, ["fig28", "fig27"], "⟨=ν=⟩_{σ/2}", "η = N/ρₚ(1+e)⟨C_y⁻C_y⁻⟩", "Relative "
+    _s(27, nw.fig27, ["fig27"], nw.X27, nw.Y27, "First "
+       "against second peak of the centre-averaged volume fraction ⟨ν⟩c (the paper's ≤ν≥), "
+       "from strips 1.7 % of σ wide: the strip starting at y = σ/2, and the largest value for "
+       "1.1 < y/σ < 2.3; line: HAB, Eqs. (35)-(36), as ν* varies."),
+    _s(28, nw.fig28, ["fig28", "fig27"], "centre average " + nw.NU_CENTER, nw.Y28, "Relative "
        "normal stress η against the center-averaged volume fraction at contact; Eq. (37) predicts "
        "η = ⟨=ν=⟩_{σ/2}."),
-    _s(29, nw.fig29, ["fig30"], "⟨ν⟩_{σ/2}", "η", "η against the mass-averaged volume fraction at "
+    _s(29, nw.fig29, ["fig30"], "mass average " + nw.NU_MASS, nw.Y29, "η against the mass-averaged volume fraction at "
        "σ/2, μ = ∞, Ly = 22.3; dashed: Eq. (35) with ν* = ⟨ν⟩; verticals: 0.665 and π/4."),
-    _s(30, nw.fig30, ["fig30"], "⟨ν⟩_{σ/2}", "Ξσ³/√T", "Collision flux at the wall against "
+    _s(30, nw.fig30, ["fig30"], "mass average " + nw.NU_MASS, nw.Y30, "Collision flux at the wall against "
        "⟨ν⟩_{σ/2}, two independent series with U raised then lowered; dashed: Eq. (39)."),
-    _s(31, nw.fig31, ["fig22"], "y/σ", "normalized angular velocity", "Profiles of the mean spin "
+    _s(31, nw.fig31, ["fig22"], nw.X_Y, nw.Y31, "Profiles of the mean spin "
        "and of half the vorticity of the mean flow, Fig. 22 point; Eq. (48) says they are equal."),
     _s(32, w.fig32, ["fig32"], XR, w.Y_D, "Normalized dissipation D/N√(3T) against r: μ = 0.1, "
        "0.3 with Jenkins' all-sliding Eq. (43) (dashed), μ = ∞ with the no-sliding Eq. (44)."),

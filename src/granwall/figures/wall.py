@@ -13,14 +13,8 @@ import numpy as np
 
 from ..theory import fits, jenkins
 from .plot import (FigureResult, col, finish, line, new_figure, points, r_grid, rows_for)
+from .style import XR, Y_D, Y_Q, Y_R, Y_SN, Y_SPIN, Y_TAU  # noqa: F401 (registry reads them)
 
-XR = "normalized slip r = g₀/√(3T)"
-Y_SN = "S/N"
-Y_R = "R = (7/2)(1+e)/(1+β₀) S/N"
-Y_Q = "Q/N√(3T)"
-Y_SPIN = "|⟨ω_z⟩₀| (σ/2)/√(3T)"
-Y_TAU = "τ/T"
-Y_D = "D/N√(3T)"
 
 
 def _props(df):
@@ -98,7 +92,10 @@ def _right_R_axis(ax, groups):
         e, b = props.pop()
         f = _R_factor(e, b)
         sec = ax.secondary_yaxis("right", functions=(lambda s: s * f, lambda R: R / f))
-        sec.set_ylabel("R")
+        # the stress ratio of Eq. (24): S/N scaled by 7(1+e)/2(1+beta0), here the factor f
+        sec.set_ylabel(rf"stress ratio $R = {f:.4g}\,S/N$, Eq. (24)")
+        return True
+    return False
 
 
 # ---- dynamic friction ------------------------------------------------------------------------
@@ -125,13 +122,16 @@ def friction_vs_r(data, names, *, as_R=False, fit="each", jenkins_lines=True, wh
                          "r", "R" if as_R else "S_over_N", reference=ref, ref_name="Eq. (25)",
                          extra={"Jenkins (20)": lambda dd, e=e, b=b, f=f: f * np.asarray(
                              jenkins.stress_ratio_no_sliding(np.clip(col(dd, "r"), 0, None), e, b)),
-                                "Jenkins (22)": lambda dd, mu=mu, f=f: np.full(len(dd), f * mu)})
+                                "Jenkins (22)": lambda dd, mu=mu, f=f: np.full(len(dd), f * mu),
+                                "lower branch": lambda dd: _branches(dd).astype(float)})
         if fit == "each" and fit_cases is None:
             line(ax, rg, np.asarray(fits.stress_ratio(rg, e, mu, b)) * f, "-", f"C{k % 10}",
-                 label="Eq. (25) (fit)" if k == 0 else None)
+                 label="Eq. (25), fit" if k == 0 else None)
         if jenkins_lines and math.isfinite(mu):
             line(ax, rg, np.full_like(rg, (jenkins.mu0_bar(e, mu, b) if as_R else mu)), "--",
-                 f"C{k % 10}", lw=0.8, label="Jenkins (22), all sliding" if k == 0 else None)
+                 f"C{k % 10}", lw=0.8, label=("Jenkins (22), all sliding: "
+                                              + (r"$R = \bar{\mu}_0$" if as_R else r"$S/N = \mu$"))
+                 if k == 0 else None)
     for (e, mu, b, style, lab) in (fit_cases or []):
         f = _R_factor(e, b) if as_R else 1.0
         line(ax, rg, np.asarray(fits.stress_ratio(rg, e, mu, b)) * f, style, "k", label=lab)
@@ -140,7 +140,8 @@ def friction_vs_r(data, names, *, as_R=False, fit="each", jenkins_lines=True, wh
         for e, b in cases:
             y = 1.5 * rg if as_R else jenkins.stress_ratio_no_sliding(rg, e, b)
             line(ax, rg, y, ":" if nosliding_cases else "--", "gray",
-                 label=f"Jenkins (20), e = {e:g}, β₀ = {b:g}", lw=0.8)
+                 label=(r"Jenkins (20), no sliding: $R = 3r/2$" if as_R else
+                        rf"Jenkins (20), no sliding, $e = {e:g}$, $\beta_0 = {b:g}$"), lw=0.8)
             if as_R:
                 break
     ax.set_xlim(0, rg[-1])
@@ -148,9 +149,8 @@ def friction_vs_r(data, names, *, as_R=False, fit="each", jenkins_lines=True, wh
     _data_ylim(ax, groups, "S_over_N",
                scale=(lambda d: _R_factor(_props(d)[0], _props(d)[2])) if as_R else None,
                extra=[v for v in levels if math.isfinite(v)])
-    if not as_R:
-        _right_R_axis(ax, groups)
-    finish(ax, XR, Y_R if as_R else Y_SN)
+    right = False if as_R else _right_R_axis(ax, groups)
+    finish(ax, XR, Y_R if as_R else Y_SN, right_axis=right)
     return FigureResult(fig, rows, n_cases=len(groups), reference="Eq. (25)")
 
 
@@ -168,7 +168,7 @@ def fig04(data):
 
 def fig05(data):
     return friction_vs_r(data, ["fig05"], extra=["fig05_gravity"], fit=None,
-                         fit_cases=[(0.9, 0.3, 0.0, "-", "Eq. (25), e = 0.9, μ = 0.3, β₀ = 0")],
+                         fit_cases=[(0.9, 0.3, 0.0, "-", r"Eq. (25), $e = 0.9$, $\mu = 0.3$, $\beta_0 = 0$")],
                          jenkins_lines=False)
 
 
@@ -178,21 +178,21 @@ def fig10(data):
 
 def fig15(data):
     return friction_vs_r(data, ["fig15"], fit=None, connect=True,
-                         fit_cases=[(0.9, math.inf, 0.0, "--", "Eq. (25), μ = ∞, β₀ = 0"),
-                                    (0.9, math.inf, 0.8, "-.", "Eq. (25), μ = ∞, β₀ = 0.8")],
+                         fit_cases=[(0.9, math.inf, 0.0, "--", r"Eq. (25), $\mu = \infty$, $\beta_0 = 0$"),
+                                    (0.9, math.inf, 0.8, "-.", r"Eq. (25), $\mu = \infty$, $\beta_0 = 0.8$")],
                          nosliding_cases=[(0.9, 0.0), (0.9, 0.8)])
 
 
 def fig16(data):
     return friction_vs_r(data, ["fig16"], as_R=True, fit=None, connect=True,
-                         fit_cases=[(0.7, math.inf, 0.0, "-", "Eq. (25), e = 0.7"),
-                                    (1.0, math.inf, 0.0, "--", "Eq. (25), e = 1")],
+                         fit_cases=[(0.7, math.inf, 0.0, "-", r"Eq. (25), $e = 0.7$"),
+                                    (1.0, math.inf, 0.0, "--", r"Eq. (25), $e = 1$")],
                          nosliding_cases=[(0.9, 0.0)])
 
 
 def fig17(data):
     return friction_vs_r(data, ["fig17"], extra=["fig17_gravity"], fit=None, connect=True,
-                         fit_cases=[(0.9, math.inf, 0.0, "--", "Eq. (25), e = 0.9, μ = ∞, β₀ = 0")],
+                         fit_cases=[(0.9, math.inf, 0.0, "--", r"Eq. (25), $e = 0.9$, $\mu = \infty$, $\beta_0 = 0$")],
                          nosliding_cases=[(0.9, 0.0)])
 
 
@@ -205,6 +205,11 @@ def _branches(d):
     return np.arange(len(d)) > kmax
 
 
+X13 = r"$g_0/\sqrt{3T}$ and $\langle c_x\rangle_0/\sqrt{3T}$"
+X14 = r"mass-averaged volume fraction $\langle\nu\rangle_{\sigma/2}$"
+Y14 = r"$N\sigma^3/mT$"
+
+
 def fig13(data):
     fig, (ax,) = new_figure()
     c = data.require("fig13")
@@ -214,10 +219,10 @@ def fig13(data):
         s3T = np.sqrt(3 * col(d, "T"))
         cx = np.abs(col(d, "c_wall_x")) / s3T
         points(ax, 0, col(d, "r"), col(d, "S_over_N"), xerr=col(d, "r_err"),
-               yerr=col(d, "S_over_N_err"), label="g₀/√(3T) (slip at the contact point)",
+               yerr=col(d, "S_over_N_err"), label=r"$g_0/\sqrt{3T}$ (slip of the contact point)",
                filled=lower, connect=True)
         points(ax, 2, cx, col(d, "S_over_N"), xerr=col(d, "c_wall_x_err") / s3T,
-               yerr=col(d, "S_over_N_err"), label="⟨c⟩₀/√(3T) (centres at the wall)",
+               yerr=col(d, "S_over_N_err"), label=r"$\langle c_x\rangle_0/\sqrt{3T}$ (centres at the wall)",
                filled=lower, connect=True)
         n += 2
         dd = d.assign(branch=np.where(lower, "lower", "upper"), cx_norm=cx)
@@ -226,7 +231,7 @@ def fig13(data):
                                 "lower branch": lambda q: _branches(q).astype(float)})
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    finish(ax, "g₀/√(3T) and ⟨c⟩₀/√(3T)", Y_SN)
+    finish(ax, X13, Y_SN)
     res = FigureResult(fig, rows, n_cases=n, reference="Eq. (25)")
     return res
 
@@ -243,7 +248,7 @@ def fig14(data):
                yerr=NT_err, label=label + " (filled: lower branch)", filled=lower, connect=True)
         n += 1
         rows += rows_for(label, d.assign(NT=NT, NT_err=NT_err), "nu_mass_contact", "NT")
-    finish(ax, "⟨ν⟩_{σ/2}", "N σ³/(m T)")
+    finish(ax, X14, Y14)
     return FigureResult(fig, rows, n_cases=n)
 
 
@@ -268,7 +273,7 @@ def flux_vs_r(data, names, *, extra=(), fit="each", jenkins_lines=True, connect=
                                     len(dd), float(jenkins.flux_all_sliding(e, mu)))})
         if fit == "each" and fit_cases is None:
             line(ax, rg, flux_fit_curve(rg, e, mu), "-", f"C{k % 10}",
-                 label="Eqs. (28)-(29) (fit)" if k == 0 else None)
+                 label="Eqs. (28)-(29), fit" if k == 0 else None)
         if jenkins_lines and math.isfinite(mu):
             line(ax, rg, np.full_like(rg, float(jenkins.flux_all_sliding(e, mu))), "--",
                  f"C{k % 10}", lw=0.8, label="Jenkins (23), all sliding" if k == 0 else None)
@@ -278,11 +283,11 @@ def flux_vs_r(data, names, *, extra=(), fit="each", jenkins_lines=True, connect=
         for e, b in (nosliding_cases or sorted(_unique_props(groups))):
             hi = rg[rg >= 1.0]
             line(ax, hi, jenkins.flux_no_sliding(hi, e, b), "--", "gray", lw=0.8,
-                 label=f"Jenkins (21), e = {e:g}, β₀ = {b:g}")
+                 label=rf"Jenkins (21), no sliding, $e = {e:g}$, $\beta_0 = {b:g}$")
             if dotted_extrapolation is not None and b == dotted_extrapolation:
                 lo = rg[rg <= 1.0]
                 line(ax, lo, jenkins.flux_no_sliding(lo, e, b), ":", "gray", lw=0.8,
-                     label="(21) extrapolated to r < 1")
+                     label=r"(21) extrapolated to $r < 1$")
     ax.axhline(0, color="k", lw=0.4)
     ax.set_xlim(0, rg[-1])
     levels = [float(jenkins.flux_all_sliding(*_props(d)[:2])) for _, d in groups]
@@ -305,12 +310,12 @@ def fig08(data):
 
 def fig09(data):
     return flux_vs_r(data, ["fig05"], extra=["fig05_gravity"], fit=None,
-                     fit_cases=[(0.9, 0.3, "-", "Eq. (28), e = 0.9, μ = 0.3")], jenkins_lines=False)
+                     fit_cases=[(0.9, 0.3, "-", r"Eq. (28), $e = 0.9$, $\mu = 0.3$")], jenkins_lines=False)
 
 
 def fig11(data):
     return flux_vs_r(data, ["fig11"], fit=None, connect=True, jenkins_lines=False,
-                     fit_cases=[(0.9, 0.5, "--", "Eq. (28), μ = 0.5")])
+                     fit_cases=[(0.9, 0.5, "--", r"Eq. (28), $\mu = 0.5$")])
 
 
 def fig18(data):
@@ -369,7 +374,7 @@ def fig32(data):
                 np.clip(col(dd, "r"), 0, None), e, mu), dtype=float)
             name = "Jenkins (43)"
             line(ax, rg, jenkins.dissipation_all_sliding(rg, e, mu), "--", f"C{k % 10}", lw=0.8,
-                 label=f"Jenkins (43), μ = {mu:g}")
+                 label=rf"Jenkins (43), all sliding, $\mu = {mu:g}$")
         else:
             ref = lambda dd, e=e, b=b: np.asarray(jenkins.dissipation_no_sliding(
                 np.clip(col(dd, "r"), 0, None), e, b), dtype=float)

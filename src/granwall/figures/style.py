@@ -1,0 +1,114 @@
+"""One look for every figure of the package: fonts, sizes, legends, symbols, file formats.
+
+Every label and legend is matplotlib mathtext (``$...$``; no LaTeX installation needed). The
+symbols follow the paper: the mass average <psi> is written ``\\langle\\psi\\rangle``, the
+centre average (the paper's "<=psi=>", garbled in the scan) ``\\langle\\psi\\rangle^{c}``; values
+at the wall carry the subscript ``\\sigma/2`` (centre at contact) or ``0`` (wall strip).
+
+Legends are framed and placed beside the axes (never over the data); figures are saved as PNG
+at :data:`PNG_DPI` dots per inch, beside SVG and PDF.
+"""
+from __future__ import annotations
+
+import re
+
+PNG_DPI = 200
+FORMATS = ("png", "svg", "pdf")
+#: width, height of a figure of one panel [inch], its legend beside it included
+PANEL = (6.4, 3.6)
+
+RC = {
+    "font.family": "serif",
+    "font.serif": ["STIXGeneral", "DejaVu Serif"],
+    "mathtext.fontset": "stix",
+    "font.size": 10,
+    "axes.labelsize": 11,
+    "axes.titlesize": 11,
+    "xtick.labelsize": 9.5,
+    "ytick.labelsize": 9.5,
+    "legend.fontsize": 8.5,
+    "legend.handlelength": 1.8,
+    "legend.frameon": True,
+    "legend.framealpha": 1.0,
+    "legend.edgecolor": "0.55",
+    "legend.fancybox": False,
+    "legend.borderaxespad": 0.0,
+    "axes.linewidth": 0.8,
+    "xtick.direction": "in",
+    "ytick.direction": "in",
+    "xtick.minor.visible": True,
+    "ytick.minor.visible": True,
+    "xtick.top": True,
+    "lines.linewidth": 1.1,
+    "lines.markersize": 5.0,
+    "errorbar.capsize": 2.0,
+    "savefig.dpi": PNG_DPI,
+    "svg.fonttype": "none",      # text stays text in the SVG
+    "pdf.fonttype": 42,
+}
+
+# ---- symbols (mathtext) -------------------------------------------------------------------
+R_SLIP = r"$r = g_0/\sqrt{3T}$"
+XR = r"normalized slip " + R_SLIP
+Y_SN = r"dynamic friction $S/N$"
+Y_R = r"$R = \frac{7}{2}\,\frac{1+e}{1+\beta_0}\,\frac{S}{N}$"
+Y_Q = r"energy flux $Q/N\sqrt{3T}$"
+Y_SPIN = r"wall spin $|\langle\omega_z\rangle_0|\,(\sigma/2)/\sqrt{3T}$"
+Y_TAU = r"$\tau/T$ at the wall"
+Y_D = r"dissipation $D/N\sqrt{3T}$"
+NU_MASS = r"$\langle\nu\rangle_{\sigma/2}$"
+NU_CENTER = r"$\langle\nu\rangle^{c}_{\sigma/2}$"
+NU_CENTER_2 = r"$\langle\nu\rangle^{c}_{2}$"
+
+#: text outside ``$...$`` that should have been mathtext (the test checks every label)
+RAW_MARKUP = re.compile(r"_\{|\^\{|[⟨⟩≤≥√∞₀₁₂₃ᵖα-ωΑ-Ω]|\\[a-zA-Z]+")
+
+
+def outside_math(text: str) -> str:
+    """The parts of ``text`` outside ``$...$`` (an escaped ``\\$`` is not a delimiter)."""
+    parts = re.split(r"(?<!\\)\$", text)
+    return "".join(parts[0::2])
+
+
+def raw_markup(text: str) -> list[str]:
+    """Pieces of markup or math symbols written outside math mode in ``text``."""
+    return RAW_MARKUP.findall(outside_math(text))
+
+
+_PLAIN = ((r"\infty", "∞"), (r"\mu", "μ"), (r"\beta", "β"), (r"\sigma", "σ"), (r"\nu", "ν"),
+          (r"\phi", "φ"), (r"\bar{ν}", "ν̄"), (r"\sqrt", "√"), (r"\times", "×"),
+          (r"\langle", "⟨"), (r"\rangle", "⟩"), (r"\,", " "), ("{", ""), ("}", ""), ("$", ""))
+
+
+def plain(text: str) -> str:
+    """A mathtext label as plain text for HTML tables ("$\\mu$ = 0.1" -> "μ = 0.1")."""
+    for a, b in _PLAIN:
+        text = text.replace(a, b)
+    return text
+
+
+def apply() -> None:
+    """Set the package style in matplotlib's rcParams (figures are drawn off-screen, Agg)."""
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    matplotlib.rcParams.update(RC)
+
+
+def legend(ax, *, right_axis: bool = False, ncol: int = 1, where: str = "right"):
+    """A framed legend outside the axes, so that it never hides a point or a line: the
+    figure's legend at its right (past a right-hand axis; constrained layout makes room), or
+    with ``where="below"`` the axes' own legend under its x label (figures of several panels)."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return None
+    if where == "below":
+        return ax.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, -0.22),
+                         ncol=max(ncol, 1))
+    return ax.figure.legend(handles, labels, loc="outside right upper", ncol=ncol)
+
+
+def stamp_preview(fig, collisions_per_particle: float) -> None:
+    """Mark a preview: "preview: N wall collisions per particle", in red across the top."""
+    fig.suptitle(f"preview: {collisions_per_particle:g} wall collisions per particle "
+                 "(not the paper's run length)", color="#b00000", fontsize=10,
+                 fontweight="bold")
