@@ -95,46 +95,73 @@ def report(stress, flux, n_rows: int) -> str:
 
 
 def plot(df, stress, flux, path) -> Path:
-    """Two panels: S/N collapsed on Eq. (25), and the flux against Eqs. (28)-(29)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    """Three panels: S/N collapsed on Eq. (25); the flux against Eqs. (28)-(29); and every
+    constant of the refit with its standard error, as a ratio to the paper's value."""
+    from .figures import style
     from .theory import fits
     from .theory.refit import LARGE_SLIP
 
+    style.apply()
+    from matplotlib.figure import Figure
     r, e, mu, b0 = (df[k].to_numpy(float) for k in ("r", "e", "mu", "beta0"))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.4))
+    err = lambda k: (df[k].to_numpy(float) if k in df.columns else np.zeros(len(df)))
+    fig = Figure(figsize=(13.5, 4.2), layout="constrained")
+    ax1, ax2, ax3 = fig.subplots(1, 3, width_ratios=[1, 1, 1.25])
     x = np.linspace(0, 6, 200)
     ax1.plot(x, -np.expm1(-x), "k-", lw=1, label=r"Eq. (25): $1 - e^{-x}$")
-    for consts, style, label in ((stress.constants, "o", "refit"), (fits.PAPER, "x", "paper")):
+    sn, sn_err = df["S_over_N"].to_numpy(float), err("S_over_N_err")
+    for consts, style_, c, label in ((stress.constants, "o", "C0", "refit"),
+                                     (fits.PAPER, "x", "C1", "paper")):
         a = np.asarray(fits.initial_slope(e, mu, b0, constants=consts))
-        ax1.plot(a * r / mu, df["S_over_N"] / mu, style, ms=3.5, mfc="none",
-                 label=f"data, $a$ of the {label}")
+        ax1.errorbar(a * r / mu, sn / mu, yerr=sn_err / mu, fmt=style_, ms=3.5, mfc="none",
+                     color=c, elinewidth=0.6, capsize=0, label=f"data, $a$ of the {label}")
     ax1.set_xlabel(r"$a\,r/\mu$")
     ax1.set_ylabel(r"$(S/N)/\mu$")
     ax1.set_title("dynamic friction, Eqs. (25)-(27)")
-    ax1.legend(fontsize=8)
+    ax1.legend(loc="lower right")
 
-    q = df["Q_over_N_sqrt3T"].to_numpy(float)
+    q, q_err = df["Q_over_N_sqrt3T"].to_numpy(float), err("Q_over_N_sqrt3T_err")
     large = np.asarray(flux.regime) == LARGE_SLIP
-    for consts, style, label in ((flux.constants, "o", "refit"), (fits.PAPER, "x", "paper")):
+    for consts, style_, c, label in ((flux.constants, "o", "C0", "refit"),
+                                     (fits.PAPER, "x", "C1", "paper")):
         pred = np.where(large, np.asarray(fits.flux_large_slip(e, np.where(large, mu, 0.1),
                                                                constants=consts)),
                         np.asarray(fits.flux_small_slip(r, e, mu, constants=consts)))
-        ax2.plot(q[~large], pred[~large], style, ms=3.5, mfc="none",
-                 label=f"{label}, Eq. (28)")
-        ax2.plot(q[large], pred[large], style, ms=3.5, label=f"{label}, Eq. (29)")
+        for sel, tag, filled in ((~large, "Eq. (28)", "none"), (large, "Eq. (29)", c)):
+            if sel.any():
+                ax2.errorbar(q[sel], pred[sel], xerr=q_err[sel], fmt=style_, ms=3.5, mfc=filled,
+                             color=c, elinewidth=0.6, capsize=0, label=f"{label}, {tag}")
     lim = [np.nanmin(q), np.nanmax(q)]
-    ax2.plot(lim, lim, "k-", lw=1)
-    ax2.set_xlabel(r"simulated $Q/(N\sqrt{3T})$")
-    ax2.set_ylabel("fit")
+    ax2.plot(lim, lim, "k-", lw=1, label="equality")
+    ax2.set_xlabel(r"simulated $Q/N\sqrt{3T}$ (with its error)")
+    ax2.set_ylabel(r"$Q/N\sqrt{3T}$ of Eqs. (28)-(29) at the same $r, e, \mu$")
     ax2.set_title("energy flux, Eqs. (28)-(29)")
-    ax2.legend(fontsize=8)
-    fig.tight_layout()
+    ax2.legend(loc="upper left")
+
+    names = list(fits.STRESS_RATIO_CONSTANTS) + list(fits.SMALL_SLIP_FLUX_CONSTANTS) + \
+        list(fits.LARGE_SLIP_FLUX_CONSTANTS)
+    for k, name in enumerate(names):
+        res = stress if name in fits.STRESS_RATIO_CONSTANTS else flux
+        paper = getattr(fits.PAPER, name)
+        if name in res.free and paper != 0:
+            val, se = getattr(res.constants, name), res.stderr[name]
+            ax3.errorbar([k], [val / paper], yerr=[se / abs(paper)], fmt="o", color="C0",
+                         ms=4, capsize=2, label="refit ± standard error" if k == 0 else None)
+        else:
+            ax3.plot([k], [1.0], "s", mfc="none", color="0.6", ms=4,
+                     label="held or not fitted (paper's value)"
+                     if "held" not in [t.get_label()[:4] for t in ax3.lines] else None)
+    ax3.axhline(1.0, color="k", lw=0.8, label="paper")
+    ax3.set_xticks(range(len(names)), names)
+    ax3.set_xlabel("constant of Eqs. (25)-(29)")
+    ax3.set_ylabel("refit / paper's value")
+    ax3.set_title("the constants against the paper's")
+    handles, labels = ax3.get_legend_handles_labels()
+    uniq = dict(zip(labels, handles))
+    ax3.legend(uniq.values(), uniq.keys(), loc="upper left")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    fig.savefig(path, dpi=style.PNG_DPI)
     return path
 
 

@@ -18,6 +18,7 @@ from typing import Optional
 import numpy as np
 
 from . import __version__
+from .figures.claims import NO_CLAIM
 
 MAX_ROWS = 80
 REFIT_CAMPAIGNS = ("fig02", "fig03", "fig04")
@@ -46,6 +47,7 @@ def table_html(rows: list, max_rows: int = MAX_ROWS) -> str:
         for k in r:
             if k not in keys:
                 keys.append(k)
+    keys = [k for k in keys if not str(k).startswith("_")]   # "_xy": drawing only
     head = "".join(f"<th>{html.escape(str(k))}</th>" for k in keys)
     body = []
     for r in rows[:max_rows]:
@@ -53,7 +55,9 @@ def table_html(rows: list, max_rows: int = MAX_ROWS) -> str:
         for k in keys:
             v = r.get(k, "")
             cls = ""
-            if k == "dev" and isinstance(v, (float, np.floating)) and math.isfinite(v):
+            claimed = r.get("claim", "") != NO_CLAIM
+            if (k == "dev" and claimed and isinstance(v, (float, np.floating))
+                    and math.isfinite(v)):
                 cls = ' class="bad"' if abs(v) > 3 else (' class="warn"' if abs(v) > 2 else "")
             cells.append(f"<td{cls}>{_fmt(v)}</td>")
         body.append("<tr>" + "".join(cells) + "</tr>")
@@ -119,11 +123,36 @@ def refit_html(results, quick) -> str:
             + table_html(rows))
 
 
+def claims_html(res, number: int) -> str:
+    """The paper's sentence beside the score of each of its claims on this figure."""
+    from .figures.claims import CLAIMS
+    if not res.scores:
+        what = ("the table's dev column compares every point with the line drawn, but "
+                if res.reference else "")
+        return (f"<p class='note'>No claim in the paper to score here: {what}the paper makes no "
+                "quantitative statement about these points (see the notes).</p>"
+                if CLAIMS.get(number) is None else "")
+    out = []
+    for sc in res.scores:
+        c = sc.claim
+        out.append(f"<div class='claim'><blockquote>“{html.escape(c.sentence)}” "
+                   f"<span class='note'>({html.escape(c.where)})</span></blockquote>"
+                   f"<p><b>{html.escape(c.name)}</b>. Regime: {html.escape(c.regime)}. "
+                   f"Score: {html.escape(sc.text())}.</p></div>")
+    n_out = sum(1 for r in res.rows if r.get("claim") == NO_CLAIM)
+    if n_out:
+        out.append(f"<p class='note'>{n_out} of {len(res.rows)} rows are outside every claim: "
+                   f"they are shown, marked “{NO_CLAIM}”, and not scored.</p>")
+    return "".join(out)
+
+
 CSS = """body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em;color:#222}
 img{max-width:100%;border:1px solid #ddd} table{border-collapse:collapse;font-size:11px;margin:0.5em 0}
 td,th{border:1px solid #ccc;padding:2px 5px;text-align:right} th{background:#f3f3f3}
 td.bad{background:#f8d0d0} td.warn{background:#fbeec8} .note{color:#555;font-size:12px}
-section{border-top:2px solid #888;margin-top:2em} details{margin:0.5em 0}"""
+section{border-top:2px solid #888;margin-top:2em} details{margin:0.5em 0}
+blockquote{margin:0.4em 1em;font-style:italic;color:#333} .claim{background:#f6f8fb;padding:2px 8px}
+.preview{color:#b00000;font-weight:bold} details{overflow-x:auto}"""
 
 
 def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
@@ -137,15 +166,15 @@ def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
     """
     import matplotlib
     matplotlib.use("Agg", force=False)
-    from .figures import FIGURES, draw, load_data, save
+    import matplotlib.pyplot as plt  # noqa: F401 (Agg set above)
+    from .figures import FIGURES, draw, image_name, load_data, save
     from .figures.campaigns import ensure
-    from .figures.plot import summarize_dev
 
     t0 = time.perf_counter()
     results, out = Path(results), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     numbers = sorted(numbers or FIGURES)
-    sections, missing = [], []
+    sections, missing, full, previews, other = [], [], [], [], []
     if run:
         from .figures.registry import campaigns_needed
         from .figures.campaigns import complete, folder, load as load_matrix
@@ -171,22 +200,25 @@ def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
                             f"</p><p class='note'>not drawn: {html.escape(str(err))}; run "
                             f"<code>granwall figure {n}</code>.</p></section>")
             continue
-        save(res, out, n, formats=("png",) if not svg else ("png", "svg"))
-        import matplotlib.pyplot as plt
-        plt.close(res.fig)
+        save(res, out, n, formats=("png", "svg", "pdf") if svg else ("png",))
+        preview = res.preview is not None
+        (previews if preview else full if res.from_runs else other).append(n)
         kinds = sorted({"quick preview" if c.quick else "full runs"
                         for c in data.campaigns.values() if c is not None})
         src = ", ".join(f"campaigns/{c}.toml" for c in spec.campaigns) or "no campaign"
         notes = "".join(f"<li>{html.escape(t)}</li>" for t in res.notes)
-        dev = summarize_dev(res.rows) if res.reference else ""
+        png = image_name(n, "png", preview)
+        vec = (f"vector images: <a href='{image_name(n, 'svg', preview)}'>SVG</a>, "
+               f"<a href='{image_name(n, 'pdf', preview)}'>PDF</a>" if svg else "")
+        stamp = (f"<p class='preview'>preview: {res.preview:g} wall collisions per particle "
+                 "(not the paper's run length)</p>" if preview else "")
         sections.append(
-            f"<section id='fig{n:02d}'><h2>Fig. {n}</h2>"
-            f"<img src='fig{n:02d}.png' alt='Fig. {n}'>"
+            f"<section id='fig{n:02d}'><h2>Fig. {n}</h2>{stamp}"
+            f"<img src='{png}' alt='Fig. {n}'>"
             f"<p>{html.escape(spec.caption)}</p>"
             + f"<p class='note'>data: {html.escape(src)} ({', '.join(kinds) or '–'}); "
-            + (f"vector image: <a href='fig{n:02d}.svg'>fig{n:02d}.svg</a>" if svg else "")
-            + (f"; deviation (measured - {html.escape(res.reference)}) / error: "
-               f"{html.escape(dev)}" if dev else "") + "</p>"
+            + vec + "</p>"
+            + claims_html(res, n)
             + (f"<ul class='note'>{notes}</ul>" if notes else "")
             + f"<details><summary>numbers ({len(res.rows)} rows)</summary>"
             + table_html(res.rows) + "</details></section>")
@@ -198,9 +230,14 @@ def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
 <title>granwall: the figures of Louge (1994) from our runs</title><style>{CSS}</style></head><body>
 <h1>The figures of Louge, Phys. Fluids 6, 2253 (1994), redrawn from granwall runs</h1>
 <p>granwall {html.escape(__version__)}; built {time.strftime('%Y-%m-%d %H:%M:%S')} from
-<code>{html.escape(str(results))}</code>; {len(numbers) - len(missing)} of {len(numbers)} figures
-drawn. Simulated points carry their standard errors (jackknife over batches); "dev" is
-(measured - reference) / error, shaded beyond 2 and 3 errors.</p>
+<code>{html.escape(str(results))}</code>; of {len(numbers)} figures, {len(full)} drawn from full
+runs, {len(previews)} from previews (short runs, stamped "preview" and saved as
+<code>figNN.quick.png</code>), {len(other)} without simulated data (a sketch), {len(missing)} not
+drawn.
+Simulated points carry their standard errors (jackknife over batches). Each figure is scored only
+where the paper makes a claim about it, in the paper's words and with its definitions; "dev" is
+(measured - reference) / error, shaded beyond 2 and 3 errors in the rows a claim covers; rows
+outside every claim say "{NO_CLAIM}".</p>
 <ul style="columns:6">{''.join(index)}</ul>
 {''.join(sections)}
 <section><h2>Refit of the paper's constants</h2>{refit_html(results, quick) if refit else
@@ -210,3 +247,67 @@ drawn. Simulated points carry their standard errors (jackknife over batches); "d
 {table_html(meta, max_rows=200)}</section></body></html>"""
     (out / "index.html").write_text(page, encoding="utf-8")
     return out / "index.html"
+
+
+# ---- the page in a real browser --------------------------------------------------------------
+PROBE = """<script>window.addEventListener("load", () => {
+  const imgs = Array.from(document.images);
+  const bad = imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.getAttribute("src"));
+  const root = document.documentElement;
+  const wide = Array.from(document.querySelectorAll("body *")).filter(
+      e => e.getBoundingClientRect().right > root.clientWidth + 1).map(e => e.tagName);
+  const out = document.createElement("pre");
+  out.id = "granwall-probe";
+  out.textContent = JSON.stringify({images: imgs.length, broken: bad, width: root.clientWidth,
+                                    scroll_width: root.scrollWidth, overflowing: wide.slice(0, 20)});
+  document.body.appendChild(out);
+});</script>"""
+
+
+def browser() -> Optional[str]:
+    """The headless browser found on this machine (chromium or google-chrome), or None."""
+    import shutil
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def check_in_browser(page, screenshot=None, width: int = 1280, timeout: float = 120.0) -> dict:
+    """Open ``page`` (``report/index.html``) in headless Chromium and report what it sees.
+
+    Returns ``{"images": n, "broken": [src of images that did not load], "width": viewport
+    width, "scroll_width": page width, "overflowing": [tags wider than the viewport]}``, and
+    saves a full-page screenshot to ``screenshot`` when given. A copy of the page with a probe
+    script is opened beside it (so that relative images resolve) and removed afterwards.
+    Raises FileNotFoundError when no browser is installed.
+    """
+    import json
+    import re
+    import subprocess
+    exe = browser()
+    if exe is None:
+        raise FileNotFoundError("no headless browser (chromium) on this machine")
+    page = Path(page).resolve()
+    probe = page.with_name(f".{page.stem}.probe.html")
+    probe.write_text(page.read_text(encoding="utf-8").replace("</body>", PROBE + "</body>"),
+                     encoding="utf-8")
+    flags = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+             f"--window-size={width},900", "--virtual-time-budget=20000"]
+    try:
+        dom = subprocess.run(flags + ["--dump-dom", probe.as_uri()], capture_output=True,
+                             text=True, timeout=timeout).stdout
+    finally:
+        probe.unlink(missing_ok=True)
+    m = re.search(r'<pre id="granwall-probe">(.*?)</pre>', dom, re.S)
+    if not m:
+        raise RuntimeError(f"{exe}: the probe script did not report (page did not load?)")
+    result = json.loads(html.unescape(m.group(1)))
+    if screenshot is not None:
+        height = max(900, min(16000, 900 + 600 * result["images"]))
+        shot = [f if not f.startswith("--window-size") else f"--window-size={width},{height}"
+                for f in flags]
+        subprocess.run(shot + [f"--screenshot={Path(screenshot).resolve()}", page.as_uri()],
+                       capture_output=True, timeout=timeout)
+    return result

@@ -100,13 +100,16 @@ def _pyplot():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from .figures import style
+    style.apply()               # the figures' fonts, sizes and framed legends
     return plt
 
 
 def _save(fig, path) -> Path:
     """Write the figure to ``path`` and free it."""
     path = Path(path)
-    fig.savefig(path, dpi=110)
+    from .figures.style import PNG_DPI
+    fig.savefig(path, dpi=PNG_DPI)
     _pyplot().close(fig)
     return path
 
@@ -142,7 +145,7 @@ def plot_profiles(ds, path) -> Path:
     ax = axes[0, 0]
     _band(ax, y, ds.nu_mass.values, ds.nu_mass_err.values, marker="o", ms=3,
           label=r"mass average $\langle\nu\rangle$")
-    ax.step(y, ds.nu_center.values, where="mid", lw=1.2, label=r"center average $\leq\nu\geq$")
+    ax.step(y, ds.nu_center.values, where="mid", lw=1.2, label=r"centre average $\langle\nu\rangle^{c}$")
     ax.axvline(0.5, color="0.6", lw=0.8, ls=":")
     ax.set_xlabel(r"$y/\sigma$")
     ax.set_ylabel(r"volume fraction $\nu$")

@@ -66,7 +66,7 @@ def draw(number: int, results=DEFAULT_RESULTS, quick: Optional[bool] = None,
         mark_claims(res)
     if int(number) in NOTES:
         res.notes.append(NOTES[int(number)])
-    res.preview = preview_length(data)
+    res.preview = preview_length(data) if res.from_runs else None
     if res.preview is not None:
         stamp_preview(res.fig, res.preview)
     return res

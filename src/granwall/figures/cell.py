@@ -62,13 +62,14 @@ def sketch(data):
     initial state of the default config, which needs no simulation)."""
     from .. import config as config_mod
     from ..state import initial_state
-    state, where = None, "initial state of the default case (seed 1)"
+    state, where, path_used = None, "initial state of the default case (seed 1)", False
     c = data["fig22"] if "fig22" in data.campaigns else None
     if c is not None and len(c.table):
         path = c.point_folder(int(c.table["index"].iloc[0])) / "state.npz"
         if path.is_file():
             from ..series import read_state
             state, where = read_state(path), f"final state of {path.parent.name} (Fig. 22 point)"
+            path_used = True
     if state is None:
         state = initial_state(config_mod.from_dict({}))
     Lx, Ly, Lz = (float(v) for v in state.box)
@@ -97,4 +98,4 @@ def sketch(data):
     ax.set_box_aspect((Lx, Lz, Ly + 1))
     return FigureResult(fig, [{"case": where, "spheres": int(state.n),
                                "hemispheres": int(len(state.hpos)), "Lx": Lx, "Ly": Ly,
-                               "Lz": Lz}], n_cases=0)
+                               "Lz": Lz}], n_cases=0, from_runs=path_used)

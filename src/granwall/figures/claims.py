@@ -106,7 +106,7 @@ FIG10 = ("Surprisingly, although the empirical expressions (25) to (27) were obt
 FIG11 = "For μ < 0.6, the flux is well described by the empirical expressions (28) and (29)."
 LOWER = ("Surprisingly, we find that an extrapolation of our empirical expressions (25) to (27) "
          "to infinite friction captures reasonably well S/N in the lower branch of the curve.")
-NOSLIDE = ("Similarly, an extrapolation of Jenkins' predictions to values of r < 1 agrees well "
+NOSLIDE = ("Similarly, an extrapolation of Jenkins' predictions to [...] values of r < 1 agrees well "
            "with our results for β0 = 0. However, significant departures from the theory are "
            "observed for β0 > 0.")
 FIG23 = ("The value C_y/√(3T) = −0.57 is the normalized mean velocity of the particles about "

@@ -31,6 +31,7 @@ class FigureResult:
     reference: str = ""     # what ``dev`` is measured against
     scores: list = field(default_factory=list)   # claims.Score of each claim of the figure
     preview: Optional[float] = None   # wall collisions per particle of a preview, else None
+    from_runs: bool = True            # False: drawn without simulated data (never a preview)
 
 
 def new_figure(ncols: int = 1, width: float = PANEL[0], height: float = PANEL[1],
