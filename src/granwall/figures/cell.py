@@ -47,7 +47,7 @@ def rendered(traj: Path) -> FigureResult:
     fig, (ax,) = new_figure(width=5.0, height=4.0)
     ax.imshow(img)
     ax.set_axis_off()
-    ax.set_title(rf"$t = {float(last.log['granwall/time'][0]):.4g}\,\sigma/\sqrt{{T_0}}$: "
+    ax.set_title(rf"$t = {float(last.log['granwall/time'][0]):.0f}\,\sigma/\sqrt{{T_0}}$: "
                  r"spheres (blue), hemispheres of the top wall (grey)", fontsize=9)
     return FigureResult(fig, [{"case": f"last of {n_frames} frames of {traj.parent.name}/"
                                f"{traj.name} (OVITO, Tachyon renderer)",
