@@ -1,15 +1,14 @@
 """trajectory.gsd (output.trajectory_every): frames read back with gsd.hoomd equal the state at
 their realization, the box mapping keeps every centre inside, and a resumed run's trajectory
 equals an uninterrupted one's frame for frame."""
-import json
-
 import numpy as np
 import pytest
 
 gsd_hoomd = pytest.importorskip("gsd.hoomd")
 
 from granwall import config, protocol  # noqa: E402
-from granwall.io import read_npz  # noqa: E402
+from granwall.checkpoint import read_checkpoint  # noqa: E402
+from granwall.measure import Observer, register_observer, unregister_observer  # noqa: E402
 from granwall.measure.trajectory import TRAJECTORY_FILE, TrajectoryWriter  # noqa: E402
 from granwall.protocol import CaseRun  # noqa: E402
 
@@ -18,7 +17,7 @@ SHORT = ["run.settle=2", "run.measure=4", "measure.sample_interval=0.2",
          "measure.histogram_impacts=0", f"output.trajectory_every={EVERY}"]
 
 
-class StateCopies:
+class StateCopies(Observer):
     """Test observer: a copy of the state at every realization of the measured phase."""
 
     name = "state_copies"
@@ -27,26 +26,8 @@ class StateCopies:
         self.batch = 0
         self.states = []
 
-    def start(self, time):
-        pass
-
-    def record(self, impacts, time):
-        pass
-
     def sample(self, state):
         self.states.append(state.copy())
-
-    def next_batch(self):
-        self.batch += 1
-
-    def summary(self):
-        return {}
-
-    def state_dict(self):
-        return {}
-
-    def load_state_dict(self, d):
-        pass
 
 
 @pytest.fixture(scope="module")
@@ -54,11 +35,11 @@ def traj_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("traj")
     cfg = config.load(overrides=SHORT)
     copies = StateCopies()
-    protocol.OBSERVER_FACTORIES.append(lambda c: copies)
+    factory = register_observer(lambda c: copies)
     try:
         CaseRun(cfg, out=out).run(progress_bar=False)
     finally:
-        protocol.OBSERVER_FACTORIES.pop()
+        unregister_observer(factory)
     return cfg, out, copies.states
 
 
@@ -120,7 +101,7 @@ def test_resumed_trajectory_equals_the_uninterrupted_one(traj_run, tmp_path):
     cfg = cfg.model_copy(deep=True)
     cfg.run.checkpoint_every_s = 1e-9
     run = CaseRun(cfg, out=tmp_path)
-    real_checkpoint, real_maybe = run.checkpoint, run._maybe_checkpoint
+    real_checkpoint, real_maybe = run.checkpoint, run._between_chunks
 
     class Killed(Exception):
         pass
@@ -134,10 +115,10 @@ def test_resumed_trajectory_equals_the_uninterrupted_one(traj_run, tmp_path):
         if run.progress.realization == 9:
             raise Killed
 
-    run.checkpoint, run._maybe_checkpoint = checkpoint_at_5, maybe_then_die
+    run.checkpoint, run._between_chunks = checkpoint_at_5, maybe_then_die
     with pytest.raises(Killed):
         run.run(progress_bar=False)
-    assert json.loads(str(read_npz(tmp_path / "state.npz")["progress"]))["realization"] == 5
+    assert read_checkpoint(tmp_path / "state.npz").progress["realization"] == 5
     assert len(_frames(tmp_path / TRAJECTORY_FILE)) == 4     # interrupted: its frames kept
     CaseRun.resume(tmp_path).run(progress_bar=False)
     again = _frames(tmp_path / TRAJECTORY_FILE)

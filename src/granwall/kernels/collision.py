@@ -8,13 +8,15 @@ every collision type; the reduced mass m* is an argument:
 - sphere-hemisphere: m* = m (the hemisphere has infinite mass and no spin), particle properties;
 - hemisphere-hemisphere: m* = m_h/2, e = 1, mu = 0 (frictionless, elastic), spins zero.
 
-Conventions (NOTES.md): n points from body 2 to body 1; an approaching pair has g . n < 0.
+Conventions (docs/notes.md): n points from body 2 to body 1; an approaching pair has g . n < 0.
 Velocities and spins are updated with Eq. (1) and Eq. (2) with I = m sigma^2 / 10.
 """
 import math
 
 import numpy as np
 from numba import njit
+
+from .layout import I_C0X, I_C1X, I_JX, I_SLID, I_TIME, I_W0X, I_W1X, I_X, I_Y, I_Z
 
 
 @njit(cache=True)
@@ -109,7 +111,7 @@ def collide_sphere_fixed(v, w, i, nx, ny, nz, ux, uy, uz, e, mu, beta0, jbuf):
 
     Used for the flat walls (u = 0 at the bottom, (U, 0, 0) at the top) and the hemispheres of
     the thermostat. ``n`` points from the body to the sphere. m* = m = 1. Returns the sliding flag;
-    ``jbuf`` receives J on the sphere. g = c - u - (sigma/2) omega x n (NOTES.md).
+    ``jbuf`` receives J on the sphere. g = c - u - (sigma/2) omega x n (docs/notes.md).
     """
     sx = 0.5 * w[i, 0]
     sy = 0.5 * w[i, 1]
@@ -129,6 +131,28 @@ def collide_sphere_fixed(v, w, i, nx, ny, nz, ux, uy, uz, e, mu, beta0, jbuf):
     w[i, 1] -= 5.0 * (nz * jx - nx * jz)
     w[i, 2] -= 5.0 * (nx * jy - ny * jx)
     return slides
+
+
+@njit(cache=True)
+def collide_bottom_wall(pos, vel, spin, i, t, e, mu, beta0, impacts, row, jbuf):
+    """Sphere i hits the fixed bottom wall (n = +y) at time t; its impact record goes to
+    ``impacts[row]`` (columns ``I_*`` of :mod:`.layout`): position, velocity and spin before and
+    after, the impulse J on the sphere and whether it slid. Both engines call this, so the
+    record every observer reads is written in one place. Returns the sliding flag."""
+    impacts[row, I_TIME] = t
+    impacts[row, I_X] = pos[i, 0]
+    impacts[row, I_Y] = pos[i, 1]
+    impacts[row, I_Z] = pos[i, 2]
+    for a in range(3):
+        impacts[row, I_C0X + a] = vel[i, a]
+        impacts[row, I_W0X + a] = spin[i, a]
+    slid = collide_sphere_fixed(vel, spin, i, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, e, mu, beta0, jbuf)
+    for a in range(3):
+        impacts[row, I_C1X + a] = vel[i, a]
+        impacts[row, I_W1X + a] = spin[i, a]
+        impacts[row, I_JX + a] = jbuf[a]
+    impacts[row, I_SLID] = 1.0 if slid else 0.0
+    return slid
 
 
 @njit(cache=True)

@@ -10,8 +10,9 @@ spread of the whole sample:
   two maxima. The grid is centred on the mean of the pooled before + after velocities ("the mean
   particle velocity") and its widths are lambda_a = s_a / 10, s_a the standard deviation of
   component a of the pooled velocities. (A grid built from the incoming velocities alone is
-  centred near C_y = -1.25 sqrt(T) and spans only +-2 s_y around it, so it would hold no
-  outgoing velocity.)
+  centred on their mean, -sqrt(pi T/2) = -1.25 sqrt(T) for a flux-weighted Maxwellian and
+  -1.66 sqrt(T) measured at the Fig. 22 point, and spans only +-2 s_y around it, so it would
+  hold no outgoing velocity.)
 - phi_before = (3T)^(3/2) / (lambda_x lambda_y lambda_z) eps_before / N_c (Eq. (32)), and
   phi_after likewise; ``phi`` = (phi_before + phi_after) / 2 is the paper's single histogram of
   the 2 N_c recorded velocities. By Eq. (33), sum(phi) lambda_x lambda_y lambda_z / (3T)^(3/2)
@@ -20,8 +21,10 @@ spread of the whole sample:
 - T is the wall temperature ``T_wall`` of the strip profiles: the mass-averaged tr<CC>/3 of the
   strip [0, strip_width) over the measurement's realizations (the paper's T at the wall, II.E),
   spheres inside the wall left out as in :mod:`granwall.measure.profiles`; this observer
-  accumulates it itself. For a Maxwellian it equals the variance of the tangential components
-  of the impact velocities (flux weighting acts on c_y only).
+  accumulates it itself. For a Maxwellian it would equal the variance of the tangential components
+  of the impact velocities (flux weighting acts on c_y only); the measured distribution is not
+  one: at the Fig. 22 point (e = 0.9, mu = 0.3, U = 0.6, 40 wall collisions per particle) that
+  variance is 1.26-1.29 T.
 - The coordinates are fluctuation velocities in units of sqrt(3T): C_a = (bin centre - <c_a>_0) /
   sqrt(3T), <c>_0 the mean velocity of the same strip. So Fig. 22 is
   ``ds.phi.sel(Cx=0, Cz=0, method="nearest")`` and Fig. 23's sections are
@@ -40,7 +43,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
+from .base import Observer
 from .segments import wall_strip_moments
 
 HALF = 20          # bins -20 .. 20 in each direction
@@ -48,8 +52,8 @@ N_BINS = 2 * HALF + 1
 BIN_FRACTION = 0.1  # lambda_a = s_a / 10
 
 # columns kept per impact: c before, omega before, c after, omega after
-_COLS = np.r_[kt.I_C0X:kt.I_C0X + 3, kt.I_W0X:kt.I_W0X + 3, kt.I_C1X:kt.I_C1X + 3,
-              kt.I_W1X:kt.I_W1X + 3]
+_COLS = np.r_[layout.I_C0X:layout.I_C0X + 3, layout.I_W0X:layout.I_W0X + 3, layout.I_C1X:layout.I_C1X + 3,
+              layout.I_W1X:layout.I_W1X + 3]
 # first-strip accumulators: sum w, sum w c (3), sum w |c|^2, sum w omega (3), sum w |omega|^2
 (W_W, W_C, W_C2, W_O, W_O2) = (0, slice(1, 4), 4, slice(5, 8), 8)
 N_W = 9
@@ -77,7 +81,7 @@ def bin_pooled(before: np.ndarray, after: np.ndarray):
     return out[0], out[1], centre, lam
 
 
-class ImpactHistogram:
+class ImpactHistogram(Observer):
     """Histograms of the velocities and spins of the spheres hitting the bottom wall (IV.B).
 
     Parameters

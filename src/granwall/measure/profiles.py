@@ -40,10 +40,11 @@ import math
 
 import numpy as np
 
-from ..kernels import timestep as kt
+from ..kernels import layout
 from ..kernels.strips import accumulate_strips
 from . import nearwall
-from .segments import SPHERE_VOLUME
+from .base import Observer
+from .segments import SPHERE_VOLUME, fraction_below
 
 COMPONENTS = ("x", "y", "z")
 PAIRS = ("xx", "yy", "zz", "xy", "xz", "yz")
@@ -78,12 +79,6 @@ def strip_edges(Ly: float, width: float) -> np.ndarray:
     edges = np.arange(n + 1, dtype=np.float64) * width
     edges[-1] = Ly
     return edges
-
-
-def _fraction_below(y, level):
-    """Fraction of unit-diameter spheres centred at ``y`` below the plane ``level``: h^2 (3 - 2h)."""
-    h = np.clip(level - y + 0.5, 0.0, 1.0)
-    return h * h * (3.0 - 2.0 * h)
 
 
 def strip_index(y, edges) -> np.ndarray:
@@ -126,7 +121,7 @@ def strip_overlaps(y, edges):
     levels = np.asarray(edges, dtype=np.float64).copy()
     levels[0], levels[-1] = -np.inf, np.inf  # rows sum to one for any y, inside the walls or not
     yy = y[:, None]
-    frac = _fraction_below(yy, levels[idx + 1]) - _fraction_below(yy, levels[idx])
+    frac = fraction_below(yy, levels[idx + 1]) - fraction_below(yy, levels[idx])
     frac = np.where(valid, frac, 0.0)
     return idx, frac
 
@@ -218,30 +213,32 @@ def profile_statistics(acc: np.ndarray, realizations: float, strip_volume: np.nd
     }
 
 
-def jackknife(fn, batches: tuple) -> tuple[dict, dict]:
+def jackknife(fn, batches: tuple, replicates: bool = False):
     """Value and jackknife standard error of every entry of ``fn(*sums)``.
 
     ``batches`` is a tuple of arrays whose first axis runs over batches; ``fn`` receives their
     sums over batches and returns a dict of floats or arrays. The error of an entry is
-    sqrt((B - 1)/B sum_b (theta_(b) - mean)^2) over the B leave-one-batch-out estimates.
+    sqrt((B - 1)/B sum_b (theta_(b) - mean)^2) over the B leave-one-batch-out estimates
+    theta_(b). Returns ``(value, err)``, or ``(value, err, thetas)`` with the B dicts theta_(b)
+    when ``replicates`` is true (none when B < 2).
     """
     totals = tuple(b.sum(axis=0) for b in batches)
     value = fn(*totals)
     nb = batches[0].shape[0]
     if nb < 2:
-        return value, {k: np.full_like(np.asarray(v, dtype=float), np.nan)
-                       for k, v in value.items()}
+        err = {k: np.full_like(np.asarray(v, dtype=float), np.nan) for k, v in value.items()}
+        return (value, err, []) if replicates else (value, err)
     jack = [fn(*(t - b[i] for t, b in zip(totals, batches))) for i in range(nb)]
     err = {}
     for k in value:
         stack = np.array([np.asarray(j[k], dtype=float) for j in jack])
         with np.errstate(invalid="ignore"):
             err[k] = np.sqrt((nb - 1) / nb * np.sum((stack - stack.mean(axis=0)) ** 2, axis=0))
-    return value, err
+    return (value, err, jack) if replicates else (value, err)
 
 
 # ---- the observer --------------------------------------------------------------------------
-class StripProfiles:
+class StripProfiles(Observer):
     """Mass- and center-averaged strip profiles (II.E; Figs. 25, 26, 31) and near-wall values.
 
     Parameters
@@ -305,7 +302,7 @@ class StripProfiles:
         self._t_last = float(time)
         if len(impacts):
             s[S_IMPACTS] += len(impacts)
-            s[S_JY] += impacts[:, kt.I_JY].sum()
+            s[S_JY] += impacts[:, layout.I_JY].sum()
         self._cache = None
 
     def sample(self, state) -> None:
@@ -359,21 +356,23 @@ class StripProfiles:
             mass, center, scalars = self._used()
             if len(scalars) == 0:
                 raise RuntimeError("StripProfiles: no realization was sampled")
-            self._cache = jackknife(self._statistics, (mass, center, scalars))
+            self._cache = jackknife(self._statistics, (mass, center, scalars), replicates=True)
         return self._cache
 
     def summary(self) -> dict:
         """Near-wall values with jackknife errors (see :mod:`granwall.measure.nearwall`)."""
-        value, err = self._compute()
-        out = {}
+        value, err, thetas = self._compute()
+        out, replicas = {}, {}
         for k in nearwall.SUMMARY_KEYS:
             out[k] = float(value["near_" + k])
             if k not in nearwall.NO_ERROR_KEYS:
                 out[k + "_err"] = float(err["near_" + k])
+                replicas[k] = [float(t["near_" + k]) for t in thetas]
         out["strip_width"] = self.strip_width
         out["contact_strip_lower"] = float(self.edges[self.contact_strip])
         out["contact_strip_upper"] = float(self.edges[self.contact_strip + 1])
         out["profile_realizations"] = int(self._used()[2][:, S_REALIZATIONS].sum())
+        out["jackknife"] = replicas  # leave-one-batch-out estimates (see protocol's summary)
         return out
 
     def result(self):
@@ -382,7 +381,7 @@ class StripProfiles:
 
         from .. import __version__
 
-        value, err = self._compute()
+        value, err, _ = self._compute()
         _, _, scalars = self._used()
         coords = {
             "y": ("y", self.y, {"units": "sigma", "long_name": "strip centre, distance from the "

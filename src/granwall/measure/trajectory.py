@@ -29,9 +29,10 @@ interrupted run keeps the frames it wrote. The frame count is part of the checkp
 (``state_dict``); on ``--resume`` frames written after the checkpoint are dropped before the run
 continues, so a resumed trajectory equals an uninterrupted one frame for frame.
 
-The folder of the run is given through the constructor (``out``) or :meth:`bind` (called by
-:class:`granwall.protocol.CaseRun` once it knows its folder). Without a folder the frames are
-kept in memory and written by :meth:`write` at the end.
+The folder of the run is given through the constructor (``out``) or :meth:`bind`, which
+:class:`granwall.protocol.CaseRun` calls on every observer that has it as soon as it knows its
+folder (the one hook this observer needs beyond the Observer protocol: the factory sees only the
+config). Without a folder the frames are kept in memory and written by :meth:`write` at the end.
 """
 from __future__ import annotations
 
@@ -41,6 +42,8 @@ from pathlib import Path
 from typing import Optional
 
 import numpy as np
+
+from .base import Observer
 
 TRAJECTORY_FILE = "trajectory.gsd"
 TYPES = ("sphere", "hemisphere")
@@ -113,7 +116,7 @@ def keep_frames(path, n_frames: int) -> None:
     os.replace(tmp, path)
 
 
-class TrajectoryWriter:
+class TrajectoryWriter(Observer):
     """Observer that appends a frame of the state to ``trajectory.gsd`` every ``every``
     realizations of the measured phase (module docstring).
 
