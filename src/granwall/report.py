@@ -166,7 +166,6 @@ def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
     """
     import matplotlib
     matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt  # noqa: F401 (Agg set above)
     from .figures import FIGURES, draw, image_name, load_data, save
     from .figures.campaigns import ensure
 

@@ -108,16 +108,17 @@ def image_name(number: int, ext: str, preview: bool) -> str:
     return f"fig{int(number):02d}{'.quick' if preview else ''}.{ext}"
 
 
-def save(result: FigureResult, out_dir, number: int, formats=FORMATS) -> list[Path]:
-    """Write ``figNN.png`` (200 dpi), ``.svg`` and ``.pdf`` (``formats``) in ``out_dir``;
-    ``figNN.quick.*`` when the figure is a preview."""
+def save(result: FigureResult, out_dir, number: int, formats=FORMATS,
+         dpi: int = PNG_DPI) -> list[Path]:
+    """Write ``figNN.png`` (``dpi``, 200 by default), ``.svg`` and ``.pdf`` (``formats``) in
+    ``out_dir``; ``figNN.quick.*`` when the figure is a preview."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
     for ext in formats:
         p = out_dir / image_name(number, ext, result.preview is not None)
         tmp = p.with_name(f".{p.name}.tmp")
-        result.fig.savefig(tmp, format=ext, dpi=PNG_DPI if ext == "png" else None,
+        result.fig.savefig(tmp, format=ext, dpi=dpi if ext == "png" else None,
                            bbox_inches="tight", pad_inches=0.05)
         tmp.replace(p)          # atomic: a reader never sees half an image
         paths.append(p)

@@ -39,12 +39,16 @@ def rendered(traj: Path) -> FigureResult:
     with tempfile.TemporaryDirectory() as tmp:
         png = render.render_frame(traj, Path(tmp) / "frame.png", size=(1200, 960))
         img = mpimg.imread(png)
+    ink = np.flatnonzero  # crop the white margin the camera leaves around the cell
+    rows, cols = ink(img[..., :3].min(axis=(1, 2)) < 0.97), ink(img[..., :3].min(axis=(0, 2)) < 0.97)
+    if len(rows) and len(cols):
+        img = img[max(rows[0] - 12, 0):rows[-1] + 12, max(cols[0] - 12, 0):cols[-1] + 12]
     with gsd.hoomd.open(str(traj), "r") as f:
         last = f[len(f) - 1]
         n_frames = len(f)
     typeid = np.asarray(last.particles.typeid)
     box = np.asarray(last.log["granwall/box"], dtype=float)
-    fig, (ax,) = new_figure(width=5.0, height=4.0)
+    fig, (ax,) = new_figure(width=4.6, height=4.6 * img.shape[0] / img.shape[1] + 0.4)
     ax.imshow(img)
     ax.set_axis_off()
     ax.set_title(rf"$t = {float(last.log['granwall/time'][0]):.0f}\,\sigma/\sqrt{{T_0}}$: "

@@ -100,6 +100,14 @@ SLIDING = ("Predictably, we find excellent agreement with Jenkins' theory in the
            "the normalized slip, even though μ is not always smaller than μ/μ̄0.")
 FIT28 = ("Consequently, as with dynamic friction, we propose an empirical fit of the normalized "
          "flux for properties in the range 0.5 ≤ e ≤ 1, 0.1 ≤ μ ≤ 0.4, and 0 ≤ β0 ≤ 0.6.")
+FIG05 = ("As Fig. 5 illustrates, substantial changes in L_y/σ, ν̄, and μ^p have a minimal effect "
+         "on S/N. The only significant deviations are observed when the coefficient of normal "
+         "restitution of interior particles is considerably reduced (Fig. 5, open circles).")
+FIG09 = ("As Fig. 9 indicates, within that uncertainty, the values of Q/N√(3T) are relatively "
+         "unaffected by the restitution coefficient of interior particles, the width of the "
+         "Couette domain, the value of ν̄, and the presence of a gravitational field. The only "
+         "substantial deviations are observed when the coefficient of friction of interior "
+         "particles is much lower than that of the wall (upward triangles in Fig. 9).")
 FIG10 = ("Surprisingly, although the empirical expressions (25) to (27) were obtained from "
          "simulations with 0.1 ≤ μ ≤ 0.4, they remain valid at low r for any μ > 0.4 (dashed "
          "lines, Fig. 10).")
@@ -171,9 +179,19 @@ CLAIMS = {
     2: (fit25("S_over_N"), sliding("S_over_N")),
     3: (fit25("R"), sliding("R")),
     4: (fit25("R"), sliding("R")),
+    5: (Claim("Eq. (25) as the interior changes", FIG05, "III.B, on Fig. 5",
+              "every series but the reduced interior restitution (e^p < 0.9) and the "
+              "gravity-driven one (not named in the sentence); against Eq. (25) for the wall's "
+              "e = 0.9, μ = 0.3, β0 = 0",
+              lambda r: _f(r, "e_p") >= 0.9 and _f(r, "gravity", 0.0) == 0.0,
+              "S_over_N", "S_over_N_err", "Eq. (25)"),),
     6: (fit28(),),
     7: (fit28(),),
     8: (fit28(),),
+    9: (Claim("Eqs. (28)-(29) as the interior changes", FIG09, "III.B, on Fig. 9",
+              "every series but an interior friction below the wall's (μ^p < μ)",
+              lambda r: not (_f(r, "mu_p") < _f(r, "mu")),
+              "Q_over_N_sqrt3T", "Q_over_N_sqrt3T_err", "Eqs. (28)-(29)"),),
     10: (fit25("S_over_N"),
          Claim("Eq. (25) at low r for μ > 0.4", FIG10, "III.C, on Fig. 10",
                "μ > 0.4 and r < 1 (our reading of \"low r\")",

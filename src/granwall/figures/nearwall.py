@@ -160,9 +160,12 @@ def fig23(data):
     grid = np.linspace(-1.5, 1.5, 300)
     line(ax, grid, maxwellian(grid**2 + cy0**2), "--", "k", label="Maxwellian")
     ax.set_ylim(bottom=0)
-    finish(ax, X23, Y23)
     mode, mode_err = incoming_mode(ds)
     mean = float(ds.attrs.get("Cy_mean_before", math.nan))
+    ax.plot([], [], " ", label=rf"most probable incoming $C_y/\sqrt{{3T}} = {mode:.3f} \pm "
+            rf"{mode_err:.3f}$ (paper: $-0.57$)")
+    ax.plot([], [], " ", label=rf"flux-weighted mean incoming $C_y/\sqrt{{3T}} = {mean:.3f}$")
+    finish(ax, X23, Y23)
     rows = [{"case": "mode of incoming C_y/√(3T)", "value": mode, "value_err": mode_err,
              "paper": -0.57},
             {"case": "flux-weighted mean incoming C_y/√(3T)", "value": mean,

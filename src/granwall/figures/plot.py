@@ -107,7 +107,8 @@ def r_grid(df_list, lo=0.0, default_hi=2.5, n=200):
 
 #: columns of every table row: the wall's properties, the cell height and the sliding fraction
 PROPERTIES = (("e", "wall.e"), ("mu", "wall.mu"), ("beta0", "wall.beta0"), ("Ly", "cell.Ly"),
-              ("sliding", "sliding_fraction"))
+              ("sliding", "sliding_fraction"), ("e_p", "particles.e"), ("mu_p", "particles.mu"),
+              ("gravity", "flow.gravity"))
 
 
 def rows_for(label: str, df, x: str, y: str, reference: Optional[Callable] = None,

@@ -18,7 +18,7 @@ def available() -> bool:
     os.environ.setdefault("OVITO_GUI_MODE", "0")
     try:
         import ovito.io  # noqa: F401
-        import ovito.vis  # noqa: F401
+        import ovito.vis  # noqa: F401 (the renderer)
     except Exception:  # noqa: BLE001 - a broken optional install means: no OVITO
         return False
     return True
