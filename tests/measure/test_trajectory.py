@@ -143,3 +143,21 @@ def test_ovito_opens_the_trajectory(traj_run, tmp_path):
     png = render_frame(out / TRAJECTORY_FILE, tmp_path / "frame.png", size=(320, 240))
     import matplotlib.image as mpimg
     assert mpimg.imread(png).shape[:2] == (240, 320)
+
+
+def test_extended_xyz_copy(traj_run, tmp_path):
+    """The extended-XYZ copy holds every frame in the cell's own coordinates."""
+    from granwall.measure.trajectory import gsd_to_extxyz
+    cfg, out, states = traj_run
+    xyz = gsd_to_extxyz(out / TRAJECTORY_FILE, tmp_path / "t.xyz")
+    lines = xyz.read_text().splitlines()
+    n = cfg.n_particles() + cfg.n_hemispheres()
+    assert len(lines) == (n + 2) * len(states) // EVERY
+    assert f"Time={states[EVERY - 1].time:.17g}" in lines[1]
+    first = lines[2].split()
+    assert first[0] == "sphere"
+    s = states[EVERY - 1]
+    x, y, z = (float(v) for v in first[1:4])
+    assert abs(y - s.pos[0, 1]) < 1e-5 and 0 <= x < cfg.cell.Lx and 0 <= z < cfg.cell.Lz
+    assert lines[n + 1].split()[0] == "hemisphere"
+    assert abs(float(lines[n + 1].split()[2]) - cfg.cell.Ly) < 1e-5

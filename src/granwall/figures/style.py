@@ -108,7 +108,12 @@ def legend(ax, *, right_axis: bool = False, ncol: int = 1, where: str = "right")
 
 
 def stamp_preview(fig, collisions_per_particle: float) -> None:
-    """Mark a preview: "preview: N wall collisions per particle", in red across the top."""
-    fig.suptitle(f"preview: {collisions_per_particle:g} wall collisions per particle "
-                 "(not the paper's run length)", color="#b00000", fontsize=10,
-                 fontweight="bold")
+    """Mark a preview: "preview: N wall collisions per particle" in red above the first axes
+    (left-aligned, clear of the legend at the right) and a faint "PREVIEW" across each axes."""
+    fig.suptitle(f"preview: {collisions_per_particle:g} wall collisions per particle",
+                 color="#b00000", fontsize=10, fontweight="bold", x=0.02, ha="left")
+    for ax in fig.axes:
+        if ax.name == "3d":
+            continue
+        ax.text(0.5, 0.5, "PREVIEW", transform=ax.transAxes, ha="center", va="center",
+                rotation=25, fontsize=44, color="#b00000", alpha=0.07, zorder=0)

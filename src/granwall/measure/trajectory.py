@@ -210,3 +210,39 @@ class TrajectoryWriter(Observer):
             for fr in self._pending:
                 f.append(fr)
         self._pending = []
+
+
+def gsd_to_extxyz(gsd_path, xyz_path=None) -> Path:
+    """Write the frames of ``trajectory.gsd`` as extended XYZ (ASE, OVITO, VMD read it).
+
+    Coordinates are the cell's own (x and z in [0, L), y from the bottom wall), so the
+    ``Lattice`` is diag(Lx, Ly + sigma, Lz) with ``Origin`` (0, -sigma/2, 0), the same padded box
+    as the gsd file; per particle: species (sphere / hemisphere), position, velocity, angular
+    velocity ``omega`` and radius; per frame the simulated ``Time``. Returns the path
+    (default: ``trajectory.xyz`` beside the gsd file).
+    """
+    import gsd.hoomd
+    gsd_path = Path(gsd_path)
+    xyz_path = Path(xyz_path) if xyz_path is not None else gsd_path.with_suffix(".xyz")
+    lines = []
+    with gsd.hoomd.open(str(gsd_path), "r") as f:
+        for k in range(len(f)):
+            fr = f[k]
+            Lx, Ly, Lz = (float(v) for v in fr.log["granwall/box"])
+            pos = fr.particles.position.astype(float) + np.array([Lx, Ly, Lz]) / 2
+            names = np.asarray(fr.particles.types)[fr.particles.typeid]
+            omega = fr.log["particles/angular_velocity"]
+            lines.append(str(fr.particles.N))
+            lines.append(f'Lattice="{Lx:.10g} 0 0 0 {Ly + 1.0:.10g} 0 0 0 {Lz:.10g}" '
+                         'Origin="0 -0.5 0" pbc="T F T" '
+                         "Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1 "
+                         f"Time={float(fr.log['granwall/time'][0]):.17g} "
+                         f"Realization={int(fr.configuration.step)}")
+            for i in range(fr.particles.N):
+                vals = " ".join(f"{v:.9g}" for v in (*pos[i], *fr.particles.velocity[i],
+                                                     *omega[i]))
+                lines.append(f"{names[i]} {vals} {fr.particles.diameter[i] / 2:.9g}")
+    tmp = xyz_path.with_name(xyz_path.name + ".tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    os.replace(tmp, xyz_path)
+    return xyz_path
