@@ -140,7 +140,13 @@ def test_ovito_opens_the_trajectory(traj_run, tmp_path):
     assert pipeline.source.num_frames == 10
     data = pipeline.compute(0)
     assert data.particles.count == cfg.n_particles() + cfg.n_hemispheres()
-    png = render_frame(out / TRAJECTORY_FILE, tmp_path / "frame.png", size=(320, 240))
+    try:
+        png = render_frame(out / TRAJECTORY_FILE, tmp_path / "frame.png", size=(320, 240))
+    except RuntimeError as err:
+        if "Vulkan" not in str(err):
+            raise
+        pytest.skip("OVITO cannot render here: no Vulkan driver (Debian: apt-get install "
+                    "libvulkan1 mesa-vulkan-drivers)")
     import matplotlib.image as mpimg
     assert mpimg.imread(png).shape[:2] == (240, 320)
 

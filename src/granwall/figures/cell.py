@@ -29,7 +29,14 @@ def fig01(data):
     """The cell from the last trajectory frame of the Fig. 22 point through OVITO, or the sketch."""
     traj = trajectory_of(data)
     if traj is not None and render.available():
-        return rendered(traj)
+        try:
+            return rendered(traj)
+        except RuntimeError as err:   # OVITO without a working Vulkan driver cannot render
+            res = sketch(data)
+            res.notes.append("OVITO is installed but could not render (" + str(err)
+                             .splitlines()[0][:160] + "); on Debian `apt-get install libvulkan1 "
+                             "mesa-vulkan-drivers` gives it a software driver")
+            return res
     return sketch(data)
 
 
