@@ -98,8 +98,7 @@ class CaseRun:
             raise ValueError("a run needs exactly one 'measure' phase")
         self.observers = default_observers(cfg)
         for obs in self.observers:   # observers that write as they go need the folder now
-            if self.out is not None and hasattr(obs, "bind"):
-                obs.bind(self.out)
+            obs.bind(self.out)
         self.engine = make_engine(cfg, self.state)
         self.faults = FaultChecks(cfg, self.state)
         self.progress = Progress()

@@ -33,5 +33,4 @@ def _trajectory(cfg):
 
 
 __all__ = ["ImpactHistogram", "Observer", "StripProfiles", "TrajectoryWriter", "WallFluxes",
-           "observers_for",
-           "register_observer", "unregister_observer"]
+           "observers_for", "register_observer", "unregister_observer"]

@@ -10,7 +10,8 @@ phase. At its start the protocol calls ``start(time)``; then, for each realizati
 3. ``next_batch()`` whenever the realization count crosses into the next of ``run.batches``
    batches (the jackknife's batches; every observer sees the same ones).
 
-At the end ``summary()`` gives flat keys for summary.json and ``write(out_dir)`` writes the
+Before anything runs, ``bind(out_dir)`` gives the run's folder to observers that write as they
+go. At the end ``summary()`` gives flat keys for summary.json and ``write(out_dir)`` writes the
 observer's own files; ``state_dict()`` / ``load_state_dict()`` are its part of a checkpoint
 (numpy arrays, never pickles).
 
@@ -44,6 +45,10 @@ class Observer:
 
     name = "observer"
     batch = 0
+
+    def bind(self, out_dir) -> None:
+        """The run's output folder, given once the run is made (None: nothing is written);
+        observers that write as they go (the trajectory) open their files here."""
 
     def start(self, time: float) -> None:
         """The measured phase starts at simulated ``time``."""
