@@ -111,7 +111,8 @@ def incoming_mode(ds, n_boot: int = 300, seed: int = 0) -> tuple[float, float]:
     pooled ``phi`` at C_y < 0 where only incoming velocities lie) is fitted by a cubic through
     the seven bins around its largest count, and the mode is the maximum of the cubic there (a
     parabola is biased by the skewness of the flux-weighted distribution: on the Maxwellian's
-    |c| exp(-3c^2/2), whose mode is 1/sqrt(3), it gives 0.609 and the cubic 0.575 on these bins).
+    ``|c| exp(-3c^2/2)``, whose mode is 1/sqrt(3), it gives 0.609 and the cubic 0.575 on these
+    bins).
     The error is the scatter over Poisson resamplings of the counts (counting noise only).
     """
     phi = ds.phi_before if "phi_before" in ds else 2.0 * ds.phi
