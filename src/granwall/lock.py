@@ -1,6 +1,6 @@
 """One lock per output folder, so that two runs, series or sweeps never write the same folder.
 
-The lock is ``OUT/granwall.lock``: an ``fcntl.flock`` held for the life of the process (the
+The lock is ``OUT/.granwall.lock`` (hidden): an ``fcntl.flock`` held for the life of the process (the
 kernel drops it when the process dies, however it dies) and, inside the file, who holds it
 (host, pid, start time, command) for the message the second process prints. A file left by a
 process that is gone is *stale*: its flock is free, and the next process takes it over and says
@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .config import ConfigError
 
-LOCK_FILE = "granwall.lock"
+LOCK_FILE = ".granwall.lock"
 
 
 class LockError(ConfigError):
