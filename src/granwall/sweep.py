@@ -50,6 +50,7 @@ from . import config as config_mod
 from . import resources
 from .config import ConfigError
 from .io import _atomic, json_safe, read_json, write_json
+from .quiet import quiet_stderr
 from .series import (DONE_FILE, FAILED_FILE, RUNNING_FILE, SERIES_VARIABLES,
                      PointSpec, check_prepared, collect, is_done, mark_timed_out, parse_values,
                      plan_point, plan_series, prepare, run_point, with_value)
@@ -346,42 +347,6 @@ def run_sweep(matrix: Matrix, out, *, scheduler: Optional[str] = None, client=No
 
 
 DASK_LOG = "dask.log"
-
-
-@contextlib.contextmanager
-def quiet_stderr(log_path):
-    """Send file descriptor 2 (and so every child process's stderr and dask's log handlers) to
-    ``log_path`` for the block, keeping ``sys.stderr`` on the terminal."""
-    import sys
-    try:  # its log handlers bind sys.stderr at import: bind them to the descriptor 2 stream
-        import distributed  # noqa: F401
-    except ImportError:
-        pass
-    sys.stderr.flush()
-    saved = os.dup(2)
-    log = open(log_path, "a")
-    log.write(f"---- {time.strftime('%Y-%m-%d %H:%M:%S')} pid {os.getpid()}\n")
-    log.flush()
-    os.dup2(log.fileno(), 2)
-    old = sys.stderr
-    try:
-        own_fd = old.fileno() == 2
-    except (AttributeError, OSError, ValueError):  # captured (pytest): leave it as it is
-        own_fd = False
-    if own_fd:
-        sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
-    try:
-        yield
-    finally:
-        try:
-            sys.stderr.flush()
-        finally:
-            os.dup2(saved, 2)
-            os.close(saved)
-            if own_fd:
-                sys.stderr.close()
-                sys.stderr = old
-            log.close()
 
 
 def _run(todo, report, completed, retries, serial, client, scheduler, workers,

@@ -250,7 +250,8 @@ def test_point_timeout_fails_the_stalled_point_and_ends_its_worker(tmp_path, tin
     # on a 2-core machine measure = 3000 takes ~25 s alone, so 20000 ~3 min (a faster machine
     # still needs far more than the bound below); measure = 4 or 5, under 2 s on a fresh worker.
     # The short points 0 and 2 must finish, the long point 1 must be cut off after
-    # point_timeout = 6 s, its worker killed (the nanny starts a new one).
+    # point_timeout = 12 s, its worker killed (the nanny starts a new one). (6 s was too short
+    # on a loaded 2-core machine: a fresh worker loading the kernels took longer for point 0.)
     m = sweep.matrix_from_dict({"base": tiny_base, "axes": {"run.measure": [4, 20000, 5]}})
     out = tmp_path / "out"
     long_folder = out / "points" / "00001"
@@ -270,7 +271,7 @@ def test_point_timeout_fails_the_stalled_point_and_ends_its_worker(tmp_path, tin
     try:
         with sweep.local_client(2) as client:
             try:
-                rep = sweep.run_sweep(m, out, client=client, point_timeout=6,
+                rep = sweep.run_sweep(m, out, client=client, point_timeout=12,
                                       progress_bar=False)
                 took = time.monotonic() - t0
                 assert seen, "the long point never wrote running.json"
@@ -295,7 +296,7 @@ def test_point_timeout_fails_the_stalled_point_and_ends_its_worker(tmp_path, tin
     st = sweep.status(out)
     assert st["done"] == [0, 2] and [f[0] for f in st["failed"]] == [1]
     assert "PointTimeout" in st["failed"][0][1]
-    assert took < 40  # cluster start and all included; the long point alone takes ~3 min
+    assert took < 60  # cluster start and all included; the long point alone takes ~3 min
 
 
 def test_sigterm_stops_the_cli_sweep_keeps_what_is_done_and_leaves_no_worker(

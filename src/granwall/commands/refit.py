@@ -44,9 +44,10 @@ def main(args) -> int:
         raise UsageError(f"--plot {path}: unknown image format ({', '.join(IMAGE_FORMATS)})")
     if path.is_dir():
         raise UsageError(f"--plot {path}: is a folder (an image file name)")
+    from ..config import ConfigError
     try:
         df = load_table(table)
-    except UsageError:
+    except ConfigError:  # already names the table and what it lacks
         raise
     except Exception as err:  # noqa: BLE001 - a damaged or foreign table is the user's input
         text = str(err).splitlines()[0] if str(err) else ""
