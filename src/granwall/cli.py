@@ -40,7 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in commands.ALL:
         command.add_parser(sub)
-        sub.choices[command.NAME].set_defaults(command_main=command.main)
+        name = getattr(command, "NAME", None) or command.__name__.rsplit(".", 1)[-1]
+        sub.choices[name].set_defaults(command_main=command.main)
     return parser
 
 

@@ -1,6 +1,6 @@
 """The subcommands of ``granwall``: one module each, a thin layer over the library.
 
-A command module has ``NAME``, ``add_parser(subparsers)`` (its options) and ``main(args) ->
+A command module has ``NAME`` (default: the module's name), ``add_parser(subparsers)`` (its options) and ``main(args) ->
 int`` (parse nothing, do the work through the library, print, return the exit status); bad
 input raises :class:`~granwall.config.ConfigError` (or its subclass
 :class:`~granwall.commands._common.UsageError`), which ``granwall.cli`` turns into the one-line
