@@ -47,7 +47,7 @@ test -s runs/wheel/summary.json
 
 step "granwall figure 2 --quick --quiet"
 "$bin/granwall" figure 2 --quick --quiet
-test -s runs/figures/figures/fig02.png
+test -s runs/figures/figures/fig02.quick.png   # previews are named (and stamped) as such
 
 step "granwall report --quick"
 "$bin/granwall" report --quick | tail -n 1
