@@ -19,24 +19,14 @@ import numpy as np
 
 from . import __version__
 from .figures.claims import NO_CLAIM
+from .textfmt import number
 
 MAX_ROWS = 80
 REFIT_CAMPAIGNS = ("fig02", "fig03", "fig04")
 
 
 def _fmt(v) -> str:
-    if isinstance(v, (bool, np.bool_)):
-        return str(bool(v))
-    if isinstance(v, (int, np.integer)):
-        return str(int(v))
-    if isinstance(v, (float, np.floating)):
-        v = float(v)
-        if math.isnan(v):
-            return "–"
-        if math.isinf(v):
-            return "∞" if v > 0 else "-∞"
-        return f"{v:.4g}"
-    return html.escape(str(v))
+    return html.escape(number(v, 4, nan="–", inf="∞"))
 
 
 def table_html(rows: list, max_rows: int = MAX_ROWS) -> str:

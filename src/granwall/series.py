@@ -23,7 +23,6 @@ and repeats nothing that finished. Points run sequentially in-process with :func
 """
 from __future__ import annotations
 
-import json
 import math
 import os
 import socket

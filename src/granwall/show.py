@@ -12,16 +12,11 @@ from pathlib import Path
 import numpy as np
 
 from .theory.kinetic import flux_maxwellian, maxwellian
+from .textfmt import number
 
 
 def _fmt(v) -> str:
-    if isinstance(v, bool) or v is None:
-        return str(v)
-    if isinstance(v, int):
-        return f"{v:,}"
-    if isinstance(v, float):
-        return "nan" if math.isnan(v) else f"{v:.5g}"
-    return str(v)
+    return number(v, thousands=True)
 
 
 def summary_table(summary: dict) -> str:

@@ -2,6 +2,8 @@
 import ast
 from pathlib import Path
 
+import pytest
+
 import granwall
 
 ROOT = Path(granwall.__file__).parent
@@ -76,8 +78,11 @@ def _without_parents(graph):
     return {m: {n for n in deps if not m.startswith(n + ".")} for m, deps in graph.items()}
 
 
-def test_no_import_cycle_at_module_level():
-    cycle = _cycle(_without_parents(_graph(top_level_only=True)))
+@pytest.mark.parametrize("top_level_only", [True, False])
+def test_no_import_cycle(top_level_only):
+    """None at module level, and none even counting the imports inside functions (the lazy
+    imports that keep start-up light must not hide a cycle of the layering either)."""
+    cycle = _cycle(_without_parents(_graph(top_level_only)))
     assert cycle is None, " -> ".join(cycle)
 
 

@@ -2,8 +2,6 @@
 
 Each test runs the same physics through each engine: what must hold whatever the integrator.
 """
-import math
-
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree

@@ -4,7 +4,6 @@ Whatever is drawn: exit status 0 (the work was reached) or 2, never a traceback,
 and nothing written on 2. The fast suite draws a bounded number of examples; ``make validate``
 (-m slow) many more."""
 import math
-import os
 import shutil
 import tempfile
 from pathlib import Path

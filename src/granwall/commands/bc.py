@@ -12,6 +12,8 @@ import math
 import sys
 from pathlib import Path
 
+from ..textfmt import with_error
+
 FORMATS = ("csv", "json", "netcdf")
 CODES = ("mfix", "openfoam")
 _EXT = {"csv": "csv", "json": "json", "netcdf": "nc"}
@@ -40,10 +42,7 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
 
 
 def _fmt(v, err=None) -> str:
-    if isinstance(v, float) and not math.isfinite(v):
-        return "nan"
-    s = f"{v:.4g}"
-    return s if err is None or not math.isfinite(err) else f"{s} +- {err:.2g}"
+    return with_error(v, err)
 
 
 def _holds(row) -> str:

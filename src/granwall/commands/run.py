@@ -4,6 +4,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..textfmt import number
 from ._common import UsageError, add_config_arguments, check_out_dir, exit_status, load_config, \
     signal_name
 
@@ -23,7 +24,7 @@ TC_TRUSTED = 0.01
 
 
 def _fmt(v) -> str:
-    return f"{v:.5g}" if isinstance(v, (int, float)) else str(v)
+    return number(v)
 
 
 def results_table(summary: dict) -> str:

@@ -17,6 +17,7 @@ import numpy as np
 
 from granwall.theory import fits, hab, jenkins, kinetic
 from granwall.theory._arrays import check_beta0, check_e, check_mu, check_nu, check_r
+from granwall.textfmt import number
 
 __all__ = [
     "COLUMNS",
@@ -126,9 +127,7 @@ def prediction_table(e: float, mu: float, beta0: float, r, nu: float | None = No
 
 
 def _fmt(value) -> str:
-    if isinstance(value, str):
-        return value
-    return f"{value:.5g}"
+    return number(value)
 
 
 def format_prediction_table(rows: Sequence[dict]) -> str:
