@@ -24,9 +24,10 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Optional
 
+from . import config as config_mod
 from . import interrupts
 from .checkpoint import CHECKPOINT_FILE, read_checkpoint, write_checkpoint
-from .config import RunConfig
+from .config import ConfigError, RunConfig
 from .engines import make_engine
 from .faults import FaultChecks
 from .io import write_json
@@ -37,8 +38,8 @@ from .state import State, initial_state
 
 SUMMARY_FILE = "summary.json"
 
-__all__ = ["CHECKPOINT_FILE", "SUMMARY_FILE", "CaseRun", "Progress", "default_observers",
-           "run_case", "sphere_collisions", "total_collisions"]
+__all__ = ["CHECKPOINT_FILE", "SUMMARY_FILE", "CaseRun", "Progress", "ResumeRefused",
+           "default_observers", "resumed_config", "run_case", "sphere_collisions", "total_collisions"]
 
 
 def default_observers(cfg: RunConfig) -> list:
@@ -122,17 +123,27 @@ class CaseRun:
         self._last_checkpoint = time.monotonic()
 
     @classmethod
-    def resume(cls, out) -> "CaseRun":
+    def resume(cls, out, lengths: Optional[dict] = None) -> "CaseRun":
         """Continue a run from ``out/state.npz`` exactly where its last checkpoint left it
-        (the file is verified first: see :func:`granwall.checkpoint.read_checkpoint`)."""
+        (the file is verified first: see :func:`granwall.checkpoint.read_checkpoint`).
+
+        ``lengths`` ({"settle": 120, "measure": 80}, in wall collisions per particle) changes
+        the length of phases that have not begun, or of a settle/steady phase in progress that
+        has not yet run past the new length: the run is then the uninterrupted run of the
+        changed config, bit for bit. Anything else raises :class:`ResumeRefused`.
+        """
         out = Path(out)
         ck = read_checkpoint(out / CHECKPOINT_FILE)
         if ck.config is None or ck.progress is None or ck.phases is None:
             from .checkpoint import CheckpointError
             raise CheckpointError(f"{out / CHECKPOINT_FILE}: holds a state only, not a run to "
                                   "resume")
-        run = cls(ck.config, state=ck.state, out=out, phases=ck.phases)
-        run.progress = Progress.from_dict(ck.progress)
+        progress = Progress.from_dict(ck.progress)
+        cfg, phases = ck.config, ck.phases
+        if lengths:
+            cfg, phases = resumed_config(cfg, phases, progress, ck.state.n, lengths)
+        run = cls(cfg, state=ck.state, out=out, phases=phases)
+        run.progress = progress
         for obs in run.observers:
             part = ck.observer_part(obs.name)
             if part:
@@ -245,6 +256,36 @@ class CaseRun:
     # ---- results ----------------------------------------------------------------------
     def summary(self) -> dict:
         return assemble(self.cfg, self.state, self.progress, self.engine, self.observers)
+
+
+class ResumeRefused(ConfigError):
+    """A change asked of a resumed run that the checkpoint cannot honour exactly."""
+
+
+def resumed_config(cfg: RunConfig, phases: list, progress, n: int, lengths: dict):
+    """The config and phases of a resumed run with new phase lengths (see CaseRun.resume);
+    ``progress`` is a Progress or its dict; raises ResumeRefused when they cannot apply."""
+    if isinstance(progress, dict):
+        progress = Progress.from_dict(progress)
+    names = [p[0] for p in phases]
+    data = cfg.to_dict()
+    phases = [list(p) for p in phases]
+    for name, value in lengths.items():
+        option = f"run.{name}"
+        if name not in names:
+            raise ResumeRefused(f"--set {option}: this run has no {name} phase "
+                                f"(its phases: {', '.join(names)})")
+        k = names.index(name)
+        begun = progress.phase > k or (progress.phase == k and (
+            name == "measure" and (progress.realization > 0 or progress.impacts > 0)))
+        if begun or (progress.phase == k and progress.impacts > int(round(float(value) * n))):
+            raise ResumeRefused(f"--set {option}={value}: the checkpoint is past that point of the "
+                                f"{name} phase, so the run could not be the one of the new "
+                                "length (allowed only before the phase ends, and for measure "
+                                "before it begins)")
+        phases[k][1] = float(value)
+        data["run"][name] = float(value)
+    return config_mod.from_dict(data), [tuple(p) for p in phases]
 
 
 def run_case(cfg: RunConfig, out=None, state: Optional[State] = None,

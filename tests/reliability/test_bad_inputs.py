@@ -206,6 +206,8 @@ def test_run_out_onto_a_run_of_another_config_refuses_then_force_overwrites(tiny
     (["--out", "elsewhere"], ["--out elsewhere", "refused with --resume"]),
     (["--force"], ["--force"]),
     (["--set", "run.checkpoint_every_s=-1"], ["run.checkpoint_every_s"]),
+    # a finished run: its measured phase is over, so a new length cannot be honoured exactly
+    (["--set", "run.measure=8"], ["run.measure", "past that point"]),
 ])
 def test_resume_refuses_options_that_change_the_run(tiny_run, extra, words, capsys):
     before = snapshot(tiny_run)

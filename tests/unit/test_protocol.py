@@ -147,3 +147,48 @@ def test_a_signal_checkpoints_at_the_next_chunk_and_the_resume_is_exact(short_ru
     resumed = CaseRun.resume(tmp_path).run(progress_bar=False)
     assert ({k: v for k, v in resumed.items() if k not in TIMING}
             == {k: v for k, v in summary.items() if k not in TIMING})
+
+
+def _killed_after(cfg, out, chunks):
+    """A run of cfg killed after its `chunks`-th checkpoint (one per chunk here)."""
+    cfg = cfg.model_copy(deep=True)
+    cfg.run.checkpoint_every_s = 1e-9
+    run = CaseRun(cfg, out=out)
+    original = run._between_chunks
+    calls = {"n": 0}
+
+    class Killed(Exception):
+        pass
+
+    def checkpoint_then_die():
+        original()
+        calls["n"] += 1
+        if calls["n"] == chunks:
+            raise Killed
+
+    run._between_chunks = checkpoint_then_die
+    with pytest.raises(Killed):
+        run.run(progress_bar=False)
+
+
+def test_resume_with_a_longer_phase_is_the_run_of_that_length(tmp_path):
+    """Killed in the settle (after 1 of its 3 chunks), resumed with settle 4 and measure 8: the
+    summary equals an uninterrupted run of settle 4, measure 8, bit for bit."""
+    from granwall.protocol import ResumeRefused
+
+    cfg = config.load(overrides=SHORT)
+    _killed_after(cfg, tmp_path / "a", 1)
+    resumed = CaseRun.resume(tmp_path / "a", lengths={"settle": 4, "measure": 8}).run(
+        progress_bar=False)
+    longer = config.load(overrides=SHORT + ["run.settle=4", "run.measure=8"])
+    whole = CaseRun(longer).run(progress_bar=False)
+    assert ({k: v for k, v in resumed.items() if k not in IGNORED_IN_RESUME}
+            == {k: v for k, v in whole.items() if k not in IGNORED_IN_RESUME})
+    assert resumed["config"]["run"]["measure"] == 8.0
+    # once the measured phase has begun, or past the new settle length, it is refused
+    _killed_after(cfg, tmp_path / "b", 3 + 2)
+    with pytest.raises(ResumeRefused, match="run.measure"):
+        CaseRun.resume(tmp_path / "b", lengths={"measure": 8})
+    _killed_after(cfg, tmp_path / "c", 2)
+    with pytest.raises(ResumeRefused, match="run.settle"):
+        CaseRun.resume(tmp_path / "c", lengths={"settle": 1})

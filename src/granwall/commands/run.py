@@ -13,7 +13,14 @@ DEFAULT_OUT = "runs/default"
 
 #: fields ``--set`` may change on ``--resume`` (they do not change the results); any other
 #: option is refused there, naming it
-RESUME_ALLOWED = {"run.checkpoint_every_s": "wall-clock seconds between checkpoints"}
+RESUME_ALLOWED = {
+    "run.checkpoint_every_s": "wall-clock seconds between checkpoints",
+    "run.settle": "a new settle length, before the settle phase has run past it",
+    "run.steady": "a new steady length, before that phase has run past it",
+    "run.measure": "a new measured length, before the measured phase begins",
+}
+#: of those, the phase lengths: the resumed run is then the uninterrupted run of the new length
+RESUME_LENGTHS = ("run.settle", "run.steady", "run.measure")
 
 #: files of a run that ``--force`` removes before running again
 RUN_FILES = ("summary.json", "state.npz", "profiles.nc", "histograms.nc", "trajectory.gsd")
@@ -179,7 +186,11 @@ def main(args) -> int:
         new = None
         if changes:
             from .. import config as config_mod
+            from ..protocol import resumed_config
             new = config_mod.from_dict(config_mod.apply_overrides(ck.config.to_dict(), args.set))
+            resumed_config(ck.config, ck.phases, ck.progress, ck.state.n,  # refused before the
+                           {k.split(".")[1]: getattr(new.run, k.split(".")[1])  # lock is taken
+                            for k in changes if k in RESUME_LENGTHS})
         check_out_dir(out, "--resume")
     else:
         cfg = load_config(args)
@@ -191,9 +202,14 @@ def main(args) -> int:
     args.error_dir = out
     with hold(out, "granwall run"):
         if args.resume:
-            run = CaseRun.resume(out)  # verified first: a CheckpointError is a user error
+            # verified first: a CheckpointError (or a ResumeRefused length) is a user error
+            lengths = {k.split(".")[1]: getattr(new.run, k.split(".")[1]) for k in changes
+                       if k in RESUME_LENGTHS}
+            run = CaseRun.resume(out, lengths=lengths)
             if new is not None:
                 for key in changes:
+                    if key in RESUME_LENGTHS:
+                        continue
                     section, field = key.split(".")
                     setattr(getattr(run.cfg, section), field,
                             getattr(getattr(new, section), field))
