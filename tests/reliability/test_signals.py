@@ -199,7 +199,9 @@ def test_a_stale_lock_of_a_dead_process_is_taken_over_with_a_message(tmp_path, c
 @pytest.mark.slow
 def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_line(tmp_path):
     """A terminal's Ctrl-C signals every process of the foreground group, workers included:
-    only the sweep acts on it (its workers ignore SIGINT), and their noise stays in dask.log."""
+    the sweep stops with one line and exit 130, and whatever the workers and nannies print as
+    they die (tracebacks of their own KeyboardInterrupt, when the signal finds them busy) stays
+    in dask.log, out of the terminal (issue 12, item 4)."""
     matrix = tmp_path / "m.toml"
     matrix.write_text(MATRIX.replace("measure = 10", "measure = 60"))
     out = tmp_path / "out"
@@ -218,5 +220,5 @@ def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_li
             os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode == 130, err
     _one_line(err, "interrupted by SIGINT", "resume with: granwall sweep")
-    log = (out / "dask.log").read_text()
-    assert "KeyboardInterrupt" not in log, log[-2000:]  # no worker took the Ctrl-C
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err
+    assert (out / "dask.log").is_file()  # the cluster's output went there
