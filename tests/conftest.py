@@ -76,3 +76,35 @@ def elastic_box_config():
 @pytest.fixture
 def contact_density_observer():
     return ContactDensity
+
+
+def _kill_after_checkpoints(cfg, out, chunks):
+    """Run ``cfg`` into ``out`` with a checkpoint at every chunk and kill it (an exception, as
+    a kill -9 would leave it) right after the ``chunks``-th; returns nothing: the folder holds
+    what a killed run leaves."""
+    from granwall.protocol import CaseRun
+
+    cfg = cfg.model_copy(deep=True)
+    cfg.run.checkpoint_every_s = 1e-9
+    run = CaseRun(cfg, out=out)
+    original = run._between_chunks
+    calls = {"n": 0}
+
+    class Killed(Exception):
+        pass
+
+    def checkpoint_then_die():
+        original()
+        calls["n"] += 1
+        if calls["n"] == chunks:
+            raise Killed
+
+    run._between_chunks = checkpoint_then_die
+    with pytest.raises(Killed):
+        run.run(progress_bar=False)
+
+
+@pytest.fixture
+def kill_after_checkpoints():
+    """:func:`_kill_after_checkpoints`: a run killed right after its n-th checkpoint."""
+    return _kill_after_checkpoints

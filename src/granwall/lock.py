@@ -27,7 +27,8 @@ class LockError(ConfigError):
     """The folder is in use by another process (exit status 2)."""
 
 
-def _alive(host: str, pid: int) -> bool | None:
+def process_alive(host: str, pid: int) -> bool | None:
+    """Whether process ``pid`` of ``host`` runs (None: another host, cannot tell from here)."""
     if host != socket.gethostname():
         return None
     try:
@@ -86,7 +87,7 @@ def hold(folder, command: str, message=None):
                             "wait for it to end, or choose another --out)") from None
         old = _read(fh)
         if old.get("pid") is not None:
-            alive = _alive(old.get("host", ""), int(old["pid"])) if str(old["pid"]).isdigit() \
+            alive = process_alive(old.get("host", ""), int(old["pid"])) if str(old["pid"]).isdigit() \
                 else None
             state = "is gone" if alive is False else "no longer holds it"
             message(f"granwall: taking over the stale lock of {folder} (pid {old['pid']} on "

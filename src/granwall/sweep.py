@@ -50,6 +50,7 @@ from . import config as config_mod
 from . import resources
 from .config import ConfigError
 from .io import _atomic, json_safe, read_json, write_json
+from .lock import process_alive
 from .quiet import quiet_stderr
 from .series import (DONE_FILE, FAILED_FILE, RUNNING_FILE, SERIES_VARIABLES,
                      PointSpec, check_prepared, collect, is_done, mark_timed_out, parse_values,
@@ -496,18 +497,6 @@ def write_results(specs: list[PointSpec], out) -> Any:
 
 
 # ----------------------------------------------------------------------------------- status
-def _alive(host: str, pid: int) -> Optional[bool]:
-    if host != socket.gethostname():
-        return None  # cannot tell from here
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
 def status(out) -> dict:
     """Where a sweep stands: lists of done, running, interrupted, failed and pending indices.
 
@@ -525,7 +514,7 @@ def status(out) -> dict:
             st["done"].append(s.index)
         elif (folder / RUNNING_FILE).is_file():
             info = read_json(folder / RUNNING_FILE)
-            alive = _alive(info.get("host", ""), int(info.get("pid", -1)))
+            alive = process_alive(info.get("host", ""), int(info.get("pid", -1)))
             if alive is False:
                 st["interrupted"].append(s.index)
             else:

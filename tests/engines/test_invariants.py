@@ -113,26 +113,11 @@ def test_elastic_closed_cell_conserves_energy_and_inelastic_never_gains(name,
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_resume_equals_uninterrupted(name, tmp_path):
+def test_resume_equals_uninterrupted(name, tmp_path, kill_after_checkpoints):
     cfg = _cfg(name).model_copy(deep=True)
     cfg.run.checkpoint_every_s = 1e-9
     whole = CaseRun(cfg).run(progress_bar=False)
-    run = CaseRun(cfg, out=tmp_path)
-    original = run._between_chunks
-    calls = {"n": 0}
-
-    class Killed(Exception):
-        pass
-
-    def checkpoint_then_die():
-        original()
-        calls["n"] += 1
-        if calls["n"] == 6:
-            raise Killed
-
-    run._between_chunks = checkpoint_then_die
-    with pytest.raises(Killed):
-        run.run(progress_bar=False)
+    kill_after_checkpoints(cfg, tmp_path, 6)
     resumed = CaseRun.resume(tmp_path).run(progress_bar=False)
     skip = {"elapsed_s", "collisions_per_s", "sphere_collisions_per_s"}
     assert {k: v for k, v in resumed.items() if k not in skip} == \

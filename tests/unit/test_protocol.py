@@ -54,27 +54,10 @@ def test_same_seed_same_result(short_run):
     assert _strip_timing(again) == _strip_timing(summary)
 
 
-def test_resume_repeats_the_uninterrupted_run(short_run, tmp_path):
+def test_resume_repeats_the_uninterrupted_run(short_run, tmp_path, kill_after_checkpoints):
     """Kill a run after its 7th checkpoint (one per realization here); resume equals no kill."""
     cfg, _, summary = short_run
-    cfg = cfg.model_copy(deep=True)
-    cfg.run.checkpoint_every_s = 1e-9
-    run = CaseRun(cfg, out=tmp_path)
-    original = run._between_chunks
-    calls = {"n": 0}
-
-    class Killed(Exception):
-        pass
-
-    def checkpoint_then_die():
-        original()
-        calls["n"] += 1
-        if calls["n"] == 7 + 3:  # 3 settle chunks, then 7 realizations
-            raise Killed
-
-    run._between_chunks = checkpoint_then_die
-    with pytest.raises(Killed):
-        run.run(progress_bar=False)
+    kill_after_checkpoints(cfg, tmp_path, 7 + 3)  # 3 settle chunks, then 7 realizations
     data = read_npz(tmp_path / "state.npz")
     assert json.loads(str(data["progress"]))["realization"] == 7
     resumed = CaseRun.resume(tmp_path).run(progress_bar=False)
@@ -149,35 +132,13 @@ def test_a_signal_checkpoints_at_the_next_chunk_and_the_resume_is_exact(short_ru
             == {k: v for k, v in summary.items() if k not in TIMING})
 
 
-def _killed_after(cfg, out, chunks):
-    """A run of cfg killed after its `chunks`-th checkpoint (one per chunk here)."""
-    cfg = cfg.model_copy(deep=True)
-    cfg.run.checkpoint_every_s = 1e-9
-    run = CaseRun(cfg, out=out)
-    original = run._between_chunks
-    calls = {"n": 0}
-
-    class Killed(Exception):
-        pass
-
-    def checkpoint_then_die():
-        original()
-        calls["n"] += 1
-        if calls["n"] == chunks:
-            raise Killed
-
-    run._between_chunks = checkpoint_then_die
-    with pytest.raises(Killed):
-        run.run(progress_bar=False)
-
-
-def test_resume_with_a_longer_phase_is_the_run_of_that_length(tmp_path):
+def test_resume_with_a_longer_phase_is_the_run_of_that_length(tmp_path, kill_after_checkpoints):
     """Killed in the settle (after 1 of its 3 chunks), resumed with settle 4 and measure 8: the
     summary equals an uninterrupted run of settle 4, measure 8, bit for bit."""
     from granwall.protocol import ResumeRefused
 
     cfg = config.load(overrides=SHORT)
-    _killed_after(cfg, tmp_path / "a", 1)
+    kill_after_checkpoints(cfg, tmp_path / "a", 1)
     resumed = CaseRun.resume(tmp_path / "a", lengths={"settle": 4, "measure": 8}).run(
         progress_bar=False)
     longer = config.load(overrides=SHORT + ["run.settle=4", "run.measure=8"])
@@ -186,9 +147,9 @@ def test_resume_with_a_longer_phase_is_the_run_of_that_length(tmp_path):
             == {k: v for k, v in whole.items() if k not in IGNORED_IN_RESUME})
     assert resumed["config"]["run"]["measure"] == 8.0
     # once the measured phase has begun, or past the new settle length, it is refused
-    _killed_after(cfg, tmp_path / "b", 3 + 2)
+    kill_after_checkpoints(cfg, tmp_path / "b", 3 + 2)
     with pytest.raises(ResumeRefused, match="run.measure"):
         CaseRun.resume(tmp_path / "b", lengths={"measure": 8})
-    _killed_after(cfg, tmp_path / "c", 2)
+    kill_after_checkpoints(cfg, tmp_path / "c", 2)
     with pytest.raises(ResumeRefused, match="run.settle"):
         CaseRun.resume(tmp_path / "c", lengths={"settle": 1})
