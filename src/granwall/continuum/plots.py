@@ -12,11 +12,25 @@ _STYLE = {"measured": ("k", "-"), "jenkins": ("C0", "--"), "paper": ("C1", "-.")
           "jj_measured": ("C5", "-."), "li_benyahia": ("C6", ":")}
 
 
-def plot_comparison(result: dict, path, title: str | None = None) -> Path:
-    """nu(y), T(y), u(y): particles (strip mass averages +- error) and each condition."""
+
+def _pyplot():
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path) -> Path:
+    """Write the figure (80 dpi: these are diagnostic plots) and free it."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=80)
+    _pyplot().close(fig)
+    return path
+
+def plot_comparison(result: dict, path, title: str | None = None) -> Path:
+    """nu(y), T(y), u(y): particles (strip mass averages +- error) and each condition."""
+    plt = _pyplot()
 
     prof = result["profiles"]
     y = prof["y"].values
@@ -49,18 +63,12 @@ def plot_comparison(result: dict, path, title: str | None = None) -> Path:
     fig.suptitle(title or (f"e = {m['wall.e']:g}, mu = {m['wall.mu']:g}, U = "
                            f"{m['flow.shear']:g}, Ly = {m['cell.Ly']:g}"), fontsize=9)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_wall_values(rows: list[dict], path) -> Path:
     """Predicted against measured slip and wall temperature, one marker per condition."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot()
 
     fig, axes = plt.subplots(1, 2, figsize=(8, 3.6))
     names = sorted({r["bc"] for r in rows})
@@ -85,18 +93,12 @@ def plot_wall_values(rows: list[dict], path) -> Path:
     axes[1].set_yscale("log")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_specularity(rows: list[dict], path) -> Path:
     """phi' and e_w against u_s/sqrt(3T), per wall mu, with Li & Benyahia's phi' curves."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _pyplot()
 
     from . import johnson_jackson as jj
 
@@ -120,8 +122,4 @@ def plot_specularity(rows: list[dict], path) -> Path:
     axes[1].set_ylabel("e_w")
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
