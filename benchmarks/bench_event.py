@@ -13,6 +13,7 @@ delta of the neighbour lists (the engine's SHELL).
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import resource
 import time
@@ -71,6 +72,8 @@ def main(argv=None):
     ap.add_argument("sizes", nargs="*", type=int, default=[4000, 32000])
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--shells", nargs="*", type=float, default=None)
+    ap.add_argument("--no-default", action="store_true", help="leave out the default cell")
+    ap.add_argument("--json", action="store_true", help="print the rows as one JSON list")
     args = ap.parse_args(argv)
     if args.shells:
         from granwall.engines import event as event_engine
@@ -84,8 +87,12 @@ def main(argv=None):
         return None
     rows = [bench(elastic_config(n), args.seconds, f"elastic nu=0.30 N~{n}")
             for n in args.sizes]
-    rows.append(bench(config.load(overrides=['run.engine="event"']), args.seconds,
-                      "default cell (Fig. 2)"))
+    if not args.no_default:
+        rows.append(bench(config.load(overrides=['run.engine="event"']), args.seconds,
+                          "default cell (Fig. 2)"))
+    if args.json:
+        print(json.dumps(rows))
+        return rows
     print(f"{'case':26s} {'N':>7s} {'coll/s':>10s} {'ns/coll':>8s} {'ev/coll':>8s} "
           f"{'exits/coll':>10s} {'stale/coll':>10s} {'MiB':>7s} {'cpu/wall':>8s}")
     for r in rows:
