@@ -39,29 +39,42 @@ def engine_bytes(eng: EventDriven) -> int:
     return int(sum(a.nbytes for a in arrays))
 
 
-def bench(cfg, seconds: float, label: str) -> dict:
+def bench(cfg, seconds: float, label: str, chunk: int | None = None) -> dict:
+    """Collisions per CPU second over advances of ``chunk`` events (default max(20 N, 1e5),
+    at most 4e6) for at least ``seconds``. Each advance starts by rebuilding every list and the
+    calendar (O(N)); ``coll_per_s`` includes those rebuilds, ``loop_coll_per_s`` leaves them
+    out (the time of a one-event advance, ``rebuild_s``, subtracted per call)."""
     s = initial_state(cfg)
     eng = EventDriven(cfg, s)
     eng.warm_up()
     t_setup = time.process_time()
-    eng.advance(max_iterations=5 * s.n)  # leave the initial array (and time one rebuild of all lists)
+    eng.advance(max_iterations=min(5 * s.n, 4_000_000))  # leave the initial array
     t_setup = time.process_time() - t_setup
+    t_rebuild = time.process_time()
+    eng.advance(max_iterations=1)
+    t_rebuild = time.process_time() - t_rebuild
+    chunk = chunk or min(max(20 * s.n, 100_000), 4_000_000)
     c0 = total_collisions(s.counters)
     ev0 = int(s.counters[5])
     # CPU time of this process: the machine may be shared, and wall time then overstates cost
     t0 = time.process_time()
     w0 = time.perf_counter()
-    stale = cross = 0
+    stale = cross = calls = 0
     while time.process_time() - t0 < seconds:
-        eng.advance(max_iterations=max(20 * s.n, 100_000))  # each call rebuilds every list: O(N)
+        eng.advance(max_iterations=chunk)  # each call rebuilds every list: O(N)
         stale += eng.last["stale"]
         cross += eng.last["crossings"]
+        calls += 1
     dt = time.process_time() - t0
     wall = time.perf_counter() - w0
     coll = total_collisions(s.counters) - c0
     events = int(s.counters[5]) - ev0
+    loop = max(dt - calls * t_rebuild, 1e-9)
     return {"case": label, "N": s.n, "Nh": s.n_hemispheres, "collisions": coll,
-            "seconds": dt, "wall_s": wall, "coll_per_s": coll / dt, "events_per_coll": events / max(coll, 1),
+            "seconds": dt, "wall_s": wall, "coll_per_s": coll / dt,
+            "loop_coll_per_s": coll / loop, "loop_ns_per_coll": 1e9 * loop / max(coll, 1),
+            "rebuild_s": t_rebuild, "advances": calls, "chunk": chunk,
+            "events_per_coll": events / max(coll, 1),
             "crossings_per_coll": cross / max(coll, 1), "stale_per_coll": stale / max(coll, 1),
             "ns_per_coll": 1e9 * dt / max(coll, 1), "MiB": engine_bytes(eng) / 2**20,
             "tc": eng.tc_collisions, "setup_s": t_setup}

@@ -13,8 +13,9 @@ granwall). EDMD is built with its own flags (``gcc -Ofast -funroll-loops -march=
 with only its state changed, as in ``reference_edmd.sh``. Its rate excludes its start (FCC
 lattice, cell and neighbour lists, first predictions), measured by a run of zero length and
 subtracted; granwall's excludes its start and compilation in the same way
-(``bench_event.py``: CPU time of ``advance`` calls only, each of which still rebuilds every
-list and the calendar). Prints one line per pair and, per N, the median ratio with its
+(``bench_event.py``: CPU time of ``advance`` calls only, less the time of the rebuild of
+every list and the calendar with which each call starts; the rate with the rebuilds is
+printed too). Prints one line per pair and, per N, the median ratio with its
 spread (smallest and largest), then how the cost per collision grows with N for both codes.
 Never asserts on time.
 """
@@ -37,11 +38,11 @@ EDMD_COLLISION_RATE = 5.0
 #: the edits of EDMD's settings, as in reference_edmd.sh; nothing else in its code is changed
 EDMD_SETTINGS = {
     r"^double maxtime = [0-9.]*;": "double maxtime = {maxtime};",
-    r"^int initialconfig = 0;": "int initialconfig = 1;",
+    r"^int initialconfig = [01];": "int initialconfig = 1;",
     r"^double packfrac = [0-9.]*;": "double packfrac = 0.30;",
     r"^int N = [0-9]*;": "int N = {n};",
-    r"^const int usethermostat = 1;": "const int usethermostat = 0;",
-    r"^int makesnapshots = 1;": "int makesnapshots = 0;",
+    r"^const int usethermostat = [01];": "const int usethermostat = 0;",
+    r"^int makesnapshots = [01];": "int makesnapshots = 0;",
 }
 
 
@@ -124,7 +125,10 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for asked in args.sizes:
             n = fcc_size(asked)
-            maxtime = args.seconds * args.edmd_rate / (EDMD_COLLISION_RATE * n)
+            # EDMD prints its collision count once per unit of time (writeinterval = 1), and
+            # a run ends just after the first event past maxtime: a whole maxtime makes the
+            # last count the run's
+            maxtime = max(1, round(args.seconds * args.edmd_rate / (EDMD_COLLISION_RATE * n)))
             exe = build_edmd(args.edmd, n, maxtime, Path(tmp) / f"n{n}")
             start = build_edmd(args.edmd, n, 0.0, Path(tmp) / f"n{n}_start")
             c0, t0 = run_edmd(start)  # EDMD's start, subtracted from every run
@@ -133,13 +137,15 @@ def main(argv=None) -> int:
                 g = run_granwall(n, args.seconds)
                 c, t = run_edmd(exe)
                 e_rate = (c - c0) / max(t - t0, 1e-9)
-                ratio = g["coll_per_s"] / e_rate
-                rows.append({"granwall": g["coll_per_s"], "edmd": e_rate, "ratio": ratio,
-                             "granwall_ns": g["ns_per_coll"], "edmd_ns": 1e9 / e_rate,
-                             "edmd_start_s": t0})
-                print(f"N = {n:8d}  pair {r + 1}: granwall {g['coll_per_s']:.3e} /s "
-                      f"({g['ns_per_coll']:.0f} ns), EDMD {e_rate:.3e} /s ({1e9 / e_rate:.0f} ns,"
-                      f" start {t0:.1f} s excluded)  ratio {ratio:.2f}", flush=True)
+                ratio = g["loop_coll_per_s"] / e_rate
+                rows.append({"granwall": g["loop_coll_per_s"], "edmd": e_rate, "ratio": ratio,
+                             "granwall_ns": g["loop_ns_per_coll"], "edmd_ns": 1e9 / e_rate,
+                             "with_rebuilds": g["coll_per_s"], "edmd_start_s": t0})
+                print(f"N = {n:8d}  pair {r + 1}: granwall {g['loop_coll_per_s']:.3e} /s "
+                      f"({g['loop_ns_per_coll']:.0f} ns; {g['coll_per_s']:.3e} /s with its "
+                      f"{g['advances']} rebuilds of {g['rebuild_s']:.2f} s), EDMD {e_rate:.3e} /s"
+                      f" ({1e9 / e_rate:.0f} ns, start {t0:.1f} s excluded)  ratio {ratio:.2f}",
+                      flush=True)
             results[n] = rows
     print()
     print(f"{'N':>8s} {'ratio median':>12s} {'min':>6s} {'max':>6s} {'granwall ns':>12s} "

@@ -7,7 +7,8 @@ import pytest
 import granwall
 
 ROOT = Path(granwall.__file__).parent
-KERNEL_ALLOWED = {"numpy", "numba", "math"}
+# llvmlite is numba's own code generator: kernels/prefetch.py emits an LLVM intrinsic with it
+KERNEL_ALLOWED = {"numpy", "numba", "math", "llvmlite"}
 
 
 def _modules():

@@ -148,8 +148,8 @@ class EventDriven(EngineBase):
         nx, ny, nz = (int(v) for v in self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
         self._ncell = nx * ny * nz
         self._alloc_cells(CELL_ROOM)
-        # one list per object, and a scratch row (index P) where a new list is gathered
-        self._nb = _zeros((self.P + 1, int(self.IP[ep.I_CAP])), dtype=np.int32)
+        # one list per object, then scratch rows where a new list is gathered and compared
+        self._nb = _zeros((self.P + ep.NB_SCRATCH, int(self.IP[ep.I_CAP])), dtype=np.int32)
         self._tree = _zeros((2 * self.P, 2))  # (key, id) per node
         self._jbuf = np.zeros(3)
         self._stats = np.zeros(ep.N_STATS)
@@ -231,7 +231,7 @@ class EventDriven(EngineBase):
         if cap >= 4096:
             raise RuntimeError(f"neighbour lists need more than {cap} entries: the shells "
                                "overlap far too many others (is the packing possible?)")
-        nb = _zeros((self.P + 1, 2 * cap), dtype=np.int32)
+        nb = _zeros((self.P + ep.NB_SCRATCH, 2 * cap), dtype=np.int32)
         nb[:, :cap] = self._nb
         self._nb = nb
         self.IP[ep.I_CAP] = 2 * cap

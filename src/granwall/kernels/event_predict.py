@@ -33,6 +33,7 @@ from .calendar import tree_init, tree_update
 from .events import hemisphere_time, pair_time_branchless
 from .grid import minimum_image as _mi
 from .layout import M_G, N_MATERIAL
+from .prefetch import prefetch, prefetch2
 
 INF = np.inf
 
@@ -42,8 +43,8 @@ INF = np.inf
 N_FP = N_MATERIAL + 11
 # integer parameters
 (I_N, I_NH, I_NX, I_NY, I_NZ, I_CAP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW,
- I_CELL_CAP, I_RESUME, I_EPOCH) = range(14)
-N_IP = 14
+ I_CELL_CAP, I_RESUME) = range(13)
+N_IP = 13
 # fields of the per-object float record fo[o] (64 bytes): collision time, exit time, key, time
 # of the last collision (TC model), shell centre (field 7 is free)
 O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(7)
@@ -52,9 +53,11 @@ P_T, H_T = 3, 2
 N_FO = 8
 # fields of the per-object int32 record io[o] (padded to 64 bytes): event kind, partner,
 # partner's counter, collision counter, cell (its three indices, and the slot in it), number of
-# neighbours, and a scratch mark with which a new list is compared with the old one
-O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN, O_MARK = range(10)
+# neighbours
+O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN = range(9)
 N_IO = 16
+# rows of the neighbour array after the P lists: a new list and two rows of flags (_new_shell)
+NB_SCRATCH = 3
 # kinds of collision
 EV_NONE, EV_SPHERE, EV_BOTTOM, EV_TOP, EV_HEMI, EV_HH = range(6)
 # statistics returned in `stats` (S_CROSSINGS counts shell exits)
@@ -137,6 +140,17 @@ def _exit_time(sx, sy, sz, vx, vy, vz, R, hg):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def prefetch_listed(o, n, pos, hpos, nb, N):
+    """Put the records of o's first n listed neighbours in flight."""
+    for m in range(n):
+        j = nb[o, m]
+        if j < N:
+            prefetch(pos, j)
+        else:
+            prefetch(hpos, j - N)
+
+
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
 def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N):
     """Earliest collision (absolute time, kind, partner) of object o, at (x, y, z), (vx, vy, vz)
     at time T, with its first n listed neighbours nb[o, :n].
@@ -149,6 +163,7 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N):
     g2 = 2.0 * hg
     sphere = o < N
     bt, bk, bp = INF, EV_NONE, -1
+    prefetch_listed(o, n, pos, hpos, nb, N)  # all in flight before the first is needed
     for m in range(n):
         j = nb[o, m]
         if j < N:
@@ -304,26 +319,42 @@ def _column(i, a, n):
     return j
 
 
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def _count_in(j, nb, row, n):
+    """How many times j appears in nb[row, :n] (0 or 1 for a list); branch-free, so that it
+    vectorises."""
+    c = 0
+    for m in range(n):
+        c += nb[row, m] == j
+    return c
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     """Give object o (at time T) a shell at its position and list the shells it overlaps.
 
     The cells are slot arrays holding each member's shell centre and id side by side (x, y, z,
     id as a float), so a scan reads one cache line per cell (a linked list cost 16 ns per member
-    in dependent loads, and separate id and centre arrays three cache misses per cell).
+    in dependent loads, and separate id and centre arrays three cache misses per cell). The
+    cells of the block are prefetched before the scan, which then finds them in flight
+    instead of missing the cache cell after cell (beyond the L2 cache an exit cost 4.9 us, 82 %
+    of it here).
 
-    The new list is compared with the old one through a mark in each object's record: only
-    the neighbours that left need o taken out of their lists, only those that joined need it
-    added, and the newcomers are put first in o's list, for :func:`predict_newcomers`. (Balls
-    of radius 1 + delta = 1.8 sigma whose centres are delta/2 apart share 83 % of their volume,
-    so an exit changes about a sixth of a list; rewriting all of it cost 60 % of the cell scan,
-    measured at N = 4,000.)
+    The new list (gathered in the scratch row nb[P]) is compared with the old one directly,
+    each against each (about 15 x 15 integer comparisons in the L1 cache): only the neighbours
+    that left need o taken out of their lists, only those that joined need it added, and the
+    newcomers are put first in o's list, for :func:`predict_newcomers`. (Balls of radius
+    1 + delta = 1.8 sigma whose centres are delta/2 apart share 83 % of their volume, so an
+    exit changes about a sixth of a list; rewriting all of it cost 60 % of the cell scan,
+    measured at N = 4,000. A mark in each neighbour's record, as before, read one scattered
+    cache line per neighbour.) The rows nb[P + 1] and nb[P + 2] hold which candidates were
+    listed already and which old neighbours stay.
 
     Returns the number of newcomers, or -1, having changed nothing but the periodic wrap of o's
-    position and the marks, if o's list, a new neighbour's list or o's new cell would run out
-    of room (IP[I_CAP], IP[I_CELL_CAP]): the caller stops without consuming the event, grows
-    the arrays (keeping their contents) and carries on, so that the trajectory is the one that
-    larger arrays would have given.
+    position and the scratch rows, if o's list, a new neighbour's list or o's new cell would
+    run out of room (IP[I_CAP], IP[I_CELL_CAP]): the caller stops without consuming the event,
+    grows the arrays (keeping their contents) and carries on, so that the trajectory is the one
+    that larger arrays would have given.
     """
     N, nx, ny, nz, cap, P = IP[I_N], IP[I_NX], IP[I_NY], IP[I_NZ], IP[I_CAP], IP[I_PTREE]
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
@@ -338,21 +369,31 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
         x, y, z = hpos[k, 0], Ly, hpos[k, 1]
     ix, iy, iz = _cell_of(x, y, z, FP, IP)
     c_new = (ix * ny + iy) * nz + iz
+    # with fewer than 3 cells along a periodic axis every column is visited once
+    ax = 3 if nx >= 3 else nx
+    az = 3 if nz >= 3 else nz
+    y0, y1 = max(iy - 1, 0), min(iy + 2, ny)
+    for a in range(ax):  # the block's cells (their first four members) and counts in flight
+        jx = _column(ix, a, nx)
+        for jy in range(y0, y1):
+            for b in range(az):
+                c = (jx * ny + jy) * nz + _column(iz, b, nz)
+                prefetch(ccount, c)
+                prefetch(cells, c)
+                prefetch2(cells, c, 2)
+    n_old = io[o, O_NBN]
     moving = io[o, O_CX] < 0 or c_new != _cell_index(io, o, IP)
     if moving and ccount[c_new] >= IP[I_CELL_CAP]:
         return -1
     reach = 1.0 + FP[F_SHELL] + _SHELL_SLACK
     reach2 = reach * reach
-    # with fewer than 3 cells along a periodic axis every column is visited once
-    ax = 3 if nx >= 3 else nx
-    az = 3 if nz >= 3 else nz
     # pass 1, into the scratch row nb[P], without branches on the distance test: every
     # candidate is written to the next free entry and kept only if its shell overlaps
     n_o = 0
     full = cap - 1
     for a in range(ax):
         jx = _column(ix, a, nx)
-        for jy in range(max(iy - 1, 0), min(iy + 2, ny)):
+        for jy in range(y0, y1):
             for b in range(az):
                 jz = _column(iz, b, nz)
                 c = (jx * ny + jy) * nz + jz
@@ -365,34 +406,35 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                     n_o += (dx * dx + dy * dy + dz * dz < reach2) & (j != o)
                     if n_o >= full:
                         return -1
-    # pass 2: old neighbours carry the mark `old`; those still listed get `kept`
-    old = IP[I_EPOCH] + 2
-    if old >= 2**30:  # marks are int32: restart them (once in 5e8 exits)
-        for q in range(P):
-            io[q, O_MARK] = -1
-        old = 2
-    IP[I_EPOCH] = old
-    kept = old + 1
-    n_old = io[o, O_NBN]
-    for m in range(n_old):
-        io[nb[o, m], O_MARK] = old
+    # pass 2: which candidates were listed before (nb[P + 1]); the newcomers' lists must have
+    # room for o
     for m in range(n_o):
         j = nb[P, m]
-        if io[j, O_MARK] == old:
-            io[j, O_MARK] = kept
-        elif io[j, O_NBN] + 1 >= full:
+        kept = _count_in(j, nb, o, n_old)
+        nb[P + 1, m] = kept
+        if kept == 0:
+            prefetch(io, j)
+            prefetch(nb, j)
+    for m in range(n_o):
+        if nb[P + 1, m] == 0 and io[nb[P, m], O_NBN] + 1 >= full:
             return -1
     # commit: leave the neighbours that left and the old cell, join the newcomers
     for m in range(n_old):
         j = nb[o, m]
-        if io[j, O_MARK] == old:
-            _drop(nb, io, j, o)
+        stays = _count_in(j, nb, P, n_o)
+        nb[P + 2, m] = stays
+        if stays == 0:
+            prefetch(io, j)
+            prefetch(nb, j)
+    for m in range(n_old):
+        if nb[P + 2, m] == 0:
+            _drop(nb, io, nb[o, m], o)
     if io[o, O_CX] >= 0 and moving:
         _leave_cell(o, io, cells, ccount, IP)
     front, back = 0, n_o
     for m in range(n_o):
         j = nb[P, m]
-        if io[j, O_MARK] == kept:
+        if nb[P + 1, m] != 0:
             back -= 1
             nb[o, back] = j
         else:
@@ -443,8 +485,6 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
         io[o, O_CNT] = 0
         io[o, O_NBN] = 0
         io[o, O_CX] = -1
-        io[o, O_MARK] = -1
-    IP[I_EPOCH] = 0
     ok = True
     for o in range(N + NH):
         ok = _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP) >= 0 and ok
