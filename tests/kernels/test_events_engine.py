@@ -219,15 +219,21 @@ def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where):
         assert np.array_equal(v, tight_state.snapshot()[k]), k
 
 
+@pytest.mark.parametrize("prefetch", [0, 1])
 @pytest.mark.parametrize("extra", [[], ["flow.gravity=1.5"]])
-def test_lists_kept_through_exits_equal_the_shell_overlaps(extra):
+def test_lists_kept_through_exits_equal_the_shell_overlaps(extra, prefetch, monkeypatch):
     """After thousands of shell exits inside one loop (lists updated by their differences, not
     rebuilt), every object's list is exactly the set of objects whose shells overlap its own
     (|r0_i - r0_j| < sigma + delta, minimum image), symmetric and without repeats; every object
-    is inside its shell; and every object sits once in the cell of its shell centre."""
+    is inside its shell; and every object sits once in the cell of its shell centre. Both ways
+    of comparing a new list with the old one: through marks (small cells) and directly (the
+    prefetching path of large cells)."""
+    from granwall.engines import event as event_engine
+    monkeypatch.setattr(event_engine, "PREFETCH_FROM", 1 if prefetch else 2**40)
     cfg = _cfg(*extra)
     s = initial_state(cfg)
     eng = EventDriven(cfg, s)
+    assert eng.IP[ep.I_PREFETCH] == prefetch
     eng.advance(4 * s.n)  # the loop's lists stay as they were at its last event
     assert eng.last["crossings"] > 10 * (s.n + s.n_hemispheres)
     m = s.n + s.n_hemispheres

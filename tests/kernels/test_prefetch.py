@@ -31,6 +31,7 @@ def test_prefetch_changes_nothing_and_reads_views():
 
 @pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="x86 mnemonics")
 def test_prefetch_emits_the_instruction():
-    _gather(np.zeros((4, 2)), np.zeros((2, 2, 2)), np.array([1, 2]))
-    asm = "\n".join(_gather.inspect_asm(sig) for sig in _gather.signatures)
+    fresh = njit(_gather.py_func)  # not from the cache, which keeps no assembly
+    fresh(np.zeros((4, 2)), np.zeros((2, 2, 2)), np.array([1, 2]))
+    asm = "\n".join(fresh.inspect_asm(sig) for sig in fresh.signatures)
     assert asm.count("prefetcht0") >= 2

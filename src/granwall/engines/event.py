@@ -45,6 +45,10 @@ SHELL = 0.8
 #: room of each neighbour list and of each cell at start (doubled whenever one fills)
 LIST_ROOM = 48
 CELL_ROOM = 16
+#: software prefetch of the scattered reads (kernels.prefetch) from this many objects (the
+#: calendar's leaves, a power of two) up: below, every array sits in the L2 cache and the
+#: prefetches only cost (11 % of a collision at N = 118); same results either way
+PREFETCH_FROM = 4096
 
 
 def shell_width(Lx: float, Lz: float) -> float:
@@ -133,6 +137,7 @@ class EventDriven(EngineBase):
         m = n + nh
         self.P = tree_size(m)
         self.IP[ep.I_PTREE] = self.P
+        self.IP[ep.I_PREFETCH] = int(self.P >= PREFETCH_FROM)
         self.IP[ep.I_WINDOW] = max(1000, WINDOW_PER_OBJECT * m)
         if debug_every is None:
             debug_every = int(getattr(cfg.run, "debug_overlap", 0) or 0)

@@ -11,6 +11,12 @@ root (lazy invalidation).
 """
 from numba import njit
 
+from .prefetch import prefetch
+
+#: levels of a leaf's path to the root prefetched by :func:`tree_prefetch_path`: the nodes
+#: below the top 2^15 (512 KiB, which stay in the L2 cache)
+PATH_PREFETCH = 6
+
 
 def tree_size(n_leaves: int) -> int:
     """The number of leaves P, a power of two >= n_leaves (the tree has 2 P entries)."""
@@ -63,3 +69,15 @@ def tree_update(tree, P, o, key):
 def tree_root(tree):
     """The leaf with the smallest key, and that key."""
     return int(tree[1, 1]), tree[1, 0]
+
+
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def tree_prefetch_path(tree, P, o):
+    """Put the lowest PATH_PREFETCH nodes of leaf o's path in flight, ahead of an update
+    (the walk itself reads them one level after the other)."""
+    k = P + o
+    for _ in range(PATH_PREFETCH):
+        if k < 2**15:
+            break
+        prefetch(tree, k)
+        k >>= 1

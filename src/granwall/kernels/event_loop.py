@@ -25,12 +25,13 @@ from .collision import (collide_bottom_wall, collide_disks, collide_sphere_fixed
 from .event_predict import (
     EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_COLLAPSE, F_LX,
     F_LY, F_LZ, F_OVERLAP_TOL, F_TC, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
-    I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_NBN, O_TLAST, O_XT, S_COLLISIONS, S_CROSSINGS,
+    I_PREFETCH, I_PTREE, I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_NBN, O_TLAST, O_XT,
+    S_COLLISIONS, S_CROSSINGS,
     S_EVENTS, S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_BUILD_FULL,
     STATUS_COLLAPSE, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK,
     STATUS_OVERLAP, _move, _move_hemi, _move_sphere, _stale, build, exit_shell, max_overlap,
     predict, prefetch_listed, sync)
-from .calendar import tree_root
+from .calendar import tree_prefetch_path, tree_root
 from .prefetch import prefetch
 from .grid import minimum_image
 from .layout import (K_BOTTOM, K_HEMI, K_HH, K_SLIDING, K_SS, K_STEPS, K_TOP, M_G,
@@ -235,10 +236,12 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
             # a collision or a stale event: the partner's records and both lists in flight
             # during the stale check (a stale event wastes them)
             p = io[o, O_EVP]
-            if p >= 0:
+            if p >= 0 and IP[I_PREFETCH] != 0:
                 prefetch(nb, o)
                 prefetch(nb, p)
                 prefetch(fo, p)
+                tree_prefetch_path(tree, IP[I_PTREE], o)
+                tree_prefetch_path(tree, IP[I_PTREE], p)
                 if p < N:
                     prefetch(pos, p)
                     prefetch(spin, p)
@@ -262,7 +265,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                 if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 # p's neighbours in flight while o's are predicted
-                prefetch_listed(p, io[p, O_NBN], pos, hpos, nb, N)
+                prefetch_listed(p, io[p, O_NBN], pos, hpos, nb, N, IP)
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
                 predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_BOTTOM:

@@ -43,8 +43,8 @@ INF = np.inf
 N_FP = N_MATERIAL + 11
 # integer parameters
 (I_N, I_NH, I_NX, I_NY, I_NZ, I_CAP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW,
- I_CELL_CAP, I_RESUME) = range(13)
-N_IP = 13
+ I_CELL_CAP, I_RESUME, I_PREFETCH, I_EPOCH) = range(15)
+N_IP = 15
 # fields of the per-object float record fo[o] (64 bytes): collision time, exit time, key, time
 # of the last collision (TC model), shell centre (field 7 is free)
 O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(7)
@@ -53,8 +53,8 @@ P_T, H_T = 3, 2
 N_FO = 8
 # fields of the per-object int32 record io[o] (padded to 64 bytes): event kind, partner,
 # partner's counter, collision counter, cell (its three indices, and the slot in it), number of
-# neighbours
-O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN = range(9)
+# neighbours, and a mark with which small cells compare a new list with the old one
+O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN, O_MARK = range(10)
 N_IO = 16
 # rows of the neighbour array after the P lists: a new list and two rows of flags (_new_shell)
 NB_SCRATCH = 3
@@ -140,8 +140,10 @@ def _exit_time(sx, sy, sz, vx, vy, vz, R, hg):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
-def prefetch_listed(o, n, pos, hpos, nb, N):
-    """Put the records of o's first n listed neighbours in flight."""
+def prefetch_listed(o, n, pos, hpos, nb, N, IP):
+    """Put the records of o's first n listed neighbours in flight (if IP[I_PREFETCH])."""
+    if IP[I_PREFETCH] == 0:
+        return
     for m in range(n):
         j = nb[o, m]
         if j < N:
@@ -151,7 +153,7 @@ def prefetch_listed(o, n, pos, hpos, nb, N):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
-def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N):
+def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
     """Earliest collision (absolute time, kind, partner) of object o, at (x, y, z), (vx, vy, vz)
     at time T, with its first n listed neighbours nb[o, :n].
 
@@ -163,7 +165,7 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N):
     g2 = 2.0 * hg
     sphere = o < N
     bt, bk, bp = INF, EV_NONE, -1
-    prefetch_listed(o, n, pos, hpos, nb, N)  # all in flight before the first is needed
+    prefetch_listed(o, n, pos, hpos, nb, N, IP)  # all in flight before the first is needed
     for m in range(n):
         j = nb[o, m]
         if j < N:
@@ -226,7 +228,7 @@ def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
             bt = T + max((Ly - 0.5 - y) / vy, 0.0)
             bk = EV_TOP
     nt, nk, bp = _nearest(o, T, io[o, O_NBN], x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP,
-                          N)
+                          IP, N)
     if nt < bt:
         bt, bk = nt, nk
     else:
@@ -251,7 +253,7 @@ def predict_newcomers(o, T, k, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     """
     N = IP[I_N]
     x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, FP[F_LY], 0.5 * FP[M_G])
-    nt, nk, np_ = _nearest(o, T, k, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, N)
+    nt, nk, np_ = _nearest(o, T, k, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N)
     if nt < fo[o, O_EVT]:
         fo[o, O_EVT] = nt
         io[o, O_EVK] = nk
@@ -320,13 +322,48 @@ def _column(i, a, n):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
-def _count_in(j, nb, row, n):
-    """How many times j appears in nb[row, :n] (0 or 1 for a list); branch-free, so that it
-    vectorises."""
-    c = 0
-    for m in range(n):
-        c += nb[row, m] == j
-    return c
+def _compare_directly(o, n_o, n_old, io, nb, P):
+    """Flag which candidates nb[P, :n_o] are in o's old list (nb[P + 1]) and which old
+    neighbours are among the candidates (nb[P + 2]), comparing each with each (about 15 x 15
+    integers, in the L1 cache) and prefetching the rows of those that join: beyond the L2 cache
+    a mark in every neighbour's record cost a scattered cache line per neighbour."""
+    for q in range(n_old):
+        nb[P + 2, q] = 0
+    for m in range(n_o):
+        j = nb[P, m]
+        kept = 0
+        for q in range(n_old):  # branch-free, so that it vectorises
+            same = nb[o, q] == j
+            kept += same
+            nb[P + 2, q] |= same
+        nb[P + 1, m] = kept
+        if kept == 0:
+            prefetch(io, j)
+            prefetch(nb, j)
+
+
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def _compare_by_marks(o, n_o, n_old, io, nb, P, IP):
+    """The same flags as :func:`_compare_directly`, through a mark in each neighbour's record:
+    the old neighbours get the mark `old`, those among the candidates then `kept` (cheaper
+    while every record is in the L2 cache: 11 % of a collision at N = 118)."""
+    old = IP[I_EPOCH] + 2
+    if old >= 2**30:  # marks are int32: restart them (once in 5e8 exits)
+        for q in range(P):
+            io[q, O_MARK] = -1
+        old = 2
+    IP[I_EPOCH] = old
+    kept = old + 1
+    for q in range(n_old):
+        io[nb[o, q], O_MARK] = old
+    for m in range(n_o):
+        j = nb[P, m]
+        listed = io[j, O_MARK] == old
+        if listed:
+            io[j, O_MARK] = kept
+        nb[P + 1, m] = listed
+    for q in range(n_old):
+        nb[P + 2, q] = io[nb[o, q], O_MARK] == kept
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -340,18 +377,17 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     instead of missing the cache cell after cell (beyond the L2 cache an exit cost 4.9 us, 82 %
     of it here).
 
-    The new list (gathered in the scratch row nb[P]) is compared with the old one directly,
-    each against each (about 15 x 15 integer comparisons in the L1 cache): only the neighbours
+    The new list (gathered in the scratch row nb[P]) is compared with the old one (directly
+    where the engine prefetches, IP[I_PREFETCH], through marks otherwise): only the neighbours
     that left need o taken out of their lists, only those that joined need it added, and the
     newcomers are put first in o's list, for :func:`predict_newcomers`. (Balls of radius
     1 + delta = 1.8 sigma whose centres are delta/2 apart share 83 % of their volume, so an
     exit changes about a sixth of a list; rewriting all of it cost 60 % of the cell scan,
-    measured at N = 4,000. A mark in each neighbour's record, as before, read one scattered
-    cache line per neighbour.) The rows nb[P + 1] and nb[P + 2] hold which candidates were
+    measured at N = 4,000.) The rows nb[P + 1] and nb[P + 2] hold which candidates were
     listed already and which old neighbours stay.
 
     Returns the number of newcomers, or -1, having changed nothing but the periodic wrap of o's
-    position and the scratch rows, if o's list, a new neighbour's list or o's new cell would
+    position, the marks and the scratch rows, if o's list, a new neighbour's list or o's new cell would
     run out of room (IP[I_CAP], IP[I_CELL_CAP]): the caller stops without consuming the event,
     grows the arrays (keeping their contents) and carries on, so that the trajectory is the one
     that larger arrays would have given.
@@ -373,7 +409,8 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     ax = 3 if nx >= 3 else nx
     az = 3 if nz >= 3 else nz
     y0, y1 = max(iy - 1, 0), min(iy + 2, ny)
-    for a in range(ax):  # the block's cells (their first four members) and counts in flight
+    pf = IP[I_PREFETCH] != 0
+    for a in range(ax if pf else 0):  # the block's cells (first four members), counts in flight
         jx = _column(ix, a, nx)
         for jy in range(y0, y1):
             for b in range(az):
@@ -406,26 +443,22 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                     n_o += (dx * dx + dy * dy + dz * dz < reach2) & (j != o)
                     if n_o >= full:
                         return -1
-    # pass 2: which candidates were listed before (nb[P + 1]); the newcomers' lists must have
-    # room for o
-    for m in range(n_o):
-        j = nb[P, m]
-        kept = _count_in(j, nb, o, n_old)
-        nb[P + 1, m] = kept
-        if kept == 0:
-            prefetch(io, j)
-            prefetch(nb, j)
+    # pass 2: which candidates were listed before (nb[P + 1]) and which old neighbours stay
+    # (nb[P + 2])
+    if pf:
+        _compare_directly(o, n_o, n_old, io, nb, P)
+    else:
+        _compare_by_marks(o, n_o, n_old, io, nb, P, IP)
+    # the newcomers' lists must have room for o
     for m in range(n_o):
         if nb[P + 1, m] == 0 and io[nb[P, m], O_NBN] + 1 >= full:
             return -1
     # commit: leave the neighbours that left and the old cell, join the newcomers
-    for m in range(n_old):
-        j = nb[o, m]
-        stays = _count_in(j, nb, P, n_o)
-        nb[P + 2, m] = stays
-        if stays == 0:
-            prefetch(io, j)
-            prefetch(nb, j)
+    if pf:
+        for m in range(n_old):
+            if nb[P + 2, m] == 0:
+                prefetch(io, nb[o, m])
+                prefetch(nb, nb[o, m])
     for m in range(n_old):
         if nb[P + 2, m] == 0:
             _drop(nb, io, nb[o, m], o)
@@ -485,7 +518,9 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
         io[o, O_CNT] = 0
         io[o, O_NBN] = 0
         io[o, O_CX] = -1
+        io[o, O_MARK] = -1
     ok = True
+    IP[I_EPOCH] = 0
     for o in range(N + NH):
         ok = _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP) >= 0 and ok
     tree_init(fo, O_KEY, tree, P)
