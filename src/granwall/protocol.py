@@ -108,6 +108,15 @@ class CaseRun:
         self.n_realizations = max(cfg.run.batches,
                                   int(round(cfg.run.measure / cfg.measure.sample_interval)))
         self._last_checkpoint = time.monotonic()
+        #: seconds of this process outside the engine, by kind (timings, not results); setup_s
+        #: is the engine's warm-up, where a fresh process loads the compiled kernels
+        self.timings = {"setup_s": 0.0, "observers_s": 0.0, "writing_s": 0.0, "checks_s": 0.0}
+
+    def _clock(self, kind: str, t0: float) -> float:
+        """Add the seconds since ``t0`` to ``timings[kind]``; returns now."""
+        now = time.perf_counter()
+        self.timings[kind] += now - t0
+        return now
 
     # ---- checkpoints ------------------------------------------------------------------
     def checkpoint(self) -> None:
@@ -115,11 +124,14 @@ class CaseRun:
         state, config, progress, phases and the observers' parts atomically to state.npz."""
         if self.out is None:
             return
+        t = time.perf_counter()
         self.faults.full(self.state)
+        t = self._clock("checks_s", t)
         write_checkpoint(self.out / CHECKPOINT_FILE, self.state, self.cfg,
                          progress=self.progress.to_dict(),
                          phases=[list(p) for p in self.phases],
                          observers={obs.name: obs.state_dict() for obs in self.observers})
+        self._clock("writing_s", t)
         self._last_checkpoint = time.monotonic()
 
     @classmethod
@@ -157,7 +169,9 @@ class CaseRun:
         Raises :class:`granwall.interrupts.Interrupted` (after checkpointing) when a signal
         asked to stop, and :class:`granwall.faults.RunFault` when the state became unphysical.
         """
+        t = time.perf_counter()
         self.engine.warm_up()
+        self._clock("setup_s", t)
         n = self.state.n
         total = sum(int(round(p[1] * n)) for p in self.phases)
         done_before = sum(int(round(p[1] * n)) for p in self.phases[:self.progress.phase])
@@ -182,12 +196,16 @@ class CaseRun:
                 self.checkpoint()
         finally:
             bar.close()
+        t = time.perf_counter()
         self.faults.full(self.state)
+        t = self._clock("checks_s", t)
         summary = self.summary()
+        t = self._clock("observers_s", t)
         if self.out is not None:
             write_json(self.out / SUMMARY_FILE, summary)
             for obs in self.observers:
                 obs.write(self.out)
+            self._clock("writing_s", t)
         return summary
 
     def _advance(self, n_impacts: int = 2**62, until: float = float("inf")):
@@ -195,10 +213,12 @@ class CaseRun:
         t0 = time.perf_counter()
         tc0 = self.engine.stats()["tc_collisions"]
         impacts = self.engine.advance(n_impacts, until=until)
-        self.progress.engine_seconds += time.perf_counter() - t0
+        t1 = time.perf_counter()
+        self.progress.engine_seconds += t1 - t0
         self.progress.tc_collisions += self.engine.stats()["tc_collisions"] - tc0
         self.progress.impacts += len(impacts)
         self.faults.after_chunk(self.state)
+        self._clock("checks_s", t1)
         return impacts
 
     def _between_chunks(self) -> None:
@@ -233,14 +253,17 @@ class CaseRun:
                 p.impacts = 0
                 p.last_rate = len(probe) / max(self.state.time - t0, 1e-300)
             p.sample_dt = self.sample_chunk / p.last_rate
+            t = time.perf_counter()
             for obs in self.observers:
                 obs.start(self.state.time)
+            self._clock("observers_s", t)
             p.counters_at_measure = [int(c) for c in self.state.counters]
             p.collisions_at_measure = total_collisions(self.state.counters)
             self.engine.begin_measurement()
         nb = self.cfg.run.batches
         while p.realization < self.n_realizations:
             imp = self._advance(until=self.state.time + p.sample_dt)
+            t = time.perf_counter()
             for obs in self.observers:
                 obs.record(imp, self.state.time)
             for obs in self.observers:
@@ -250,6 +273,7 @@ class CaseRun:
             for obs in self.observers:
                 while obs.batch < batch:
                     obs.next_batch()
+            self._clock("observers_s", t)
             bar.advance(target / self.state.n / self.n_realizations)  # counts realizations
             self._between_chunks()
 

@@ -310,9 +310,10 @@ def _run_point(spec: PointSpec, folder: Path) -> dict:
                                        "start": started,
                                        "start_text": time.strftime("%Y-%m-%d %H:%M:%S")})
     from .interrupts import Interrupted
+    timings: dict = {}
     try:
         with _local_dask():
-            summary = _run_case(spec, folder)
+            summary = _run_case(spec, folder, timings)
     except Interrupted:  # stopped on request, its checkpoint written: not a failure
         _unlink(folder / RUNNING_FILE)
         raise
@@ -325,24 +326,42 @@ def _run_point(spec: PointSpec, folder: Path) -> dict:
     _unlink(folder / FAILED_FILE)
     _unlink(folder / RUNNING_FILE)
     finished = time.time()
+    wall = finished - started
+    timings["other_s"] = max(0.0, wall - sum(timings.values()))
     write_json(folder / DONE_FILE, {"host": socket.gethostname(), "pid": os.getpid(),
                                     "started": started, "finished": finished,
-                                    "wall_s": finished - started, "version": __version__})
+                                    "wall_s": wall, "version": __version__,
+                                    "timings": timings})
     return summary
 
 
-def _run_case(spec: PointSpec, folder: Path) -> dict:
+def _run_case(spec: PointSpec, folder: Path, timings: Optional[dict] = None) -> dict:
+    """Run the point; fills ``timings`` with the seconds of this process by kind: ``setup_s``
+    (config, initial state, engine and observers made, files read), ``engine_s``,
+    ``observers_s``, ``writing_s`` (checkpoints, initial state, results), ``checks_s`` (fault
+    checks); :func:`_run_point` adds ``other_s`` (the rest of the point's wall time)."""
     from .protocol import CaseRun
+    t0 = time.perf_counter()
     cfg = config_mod.from_dict(spec.config)
     if _resumable(folder, spec):
         case = CaseRun.resume(folder)
+        written = 0.0
     else:
         state = _initial(spec, cfg)
+        t = time.perf_counter()
         write_state(folder / INITIAL_FILE, state)
+        written = time.perf_counter() - t
         case = CaseRun(cfg, state=state.copy(), out=folder,
                        phases=[tuple(p) for p in spec.phases])
         case.checkpoint()
-    return case.run(progress_bar=False)
+    setup = time.perf_counter() - t0 - written - sum(case.timings.values())
+    engine0 = case.progress.engine_seconds
+    summary = case.run(progress_bar=False)
+    if timings is not None:
+        timings.update({"engine_s": case.progress.engine_seconds - engine0, **case.timings})
+        timings["setup_s"] += setup
+        timings["writing_s"] += written
+    return summary
 
 
 def _local_dask():
