@@ -92,7 +92,10 @@ def write_checkpoint(path, state: State, cfg: Optional[RunConfig] = None, *,
     arrays["format"] = np.array(FORMAT)
     arrays["format_version"] = np.array(FORMAT_VERSION)
     arrays["granwall_version"] = np.array(__version__)
-    return write_npz(path, arrays)
+    # stored, not deflated: a checkpoint is mostly float64 (positions, the histogram observer's
+    # impact rows), which deflate shrinks by 15 % at 25x the time (40 ms of a sweep point's
+    # ~0.5 s, 2.6 s of the Fig. 22 point's 48 MB; measured); readers take either
+    return write_npz(path, arrays, compress=False)
 
 
 def _load(path: Path) -> dict[str, np.ndarray]:

@@ -79,11 +79,13 @@ def read_json(path) -> dict:
     return _restore_floats(json.loads(Path(path).read_text()))
 
 
-def write_npz(path, arrays: dict[str, np.ndarray]) -> Path:
-    """Write a compressed npz atomically."""
+def write_npz(path, arrays: dict[str, np.ndarray], compress: bool = True) -> Path:
+    """Write an npz atomically (deflated unless ``compress`` is false)."""
+    save = np.savez_compressed if compress else np.savez
+
     def write(tmp):
         with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+            save(fh, **arrays)
     return _atomic(Path(path), write)
 
 
