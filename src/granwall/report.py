@@ -9,6 +9,7 @@ wall time).
 """
 from __future__ import annotations
 
+import contextlib
 import html
 import math
 import time
@@ -145,97 +146,217 @@ blockquote{margin:0.4em 1em;font-style:italic;color:#333} .claim{background:#f6f
 .preview{color:#b00000;font-weight:bold} details{overflow-x:auto}"""
 
 
-def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
-          run: bool = False, workers: Optional[int] = None, svg: bool = True,
-          refit: bool = True, progress=print) -> Path:
-    """Write ``out/index.html`` and ``out/figNN.png`` for every figure with results.
-
-    ``svg``: also write and link ``figNN.svg``; ``refit``: refit Eqs. (25)-(29) to fig02-fig04. ``run``: run the campaigns whose results are
-    missing first (``quick`` previews when
-    ``quick`` is true). ``quick=None`` uses full runs where they exist, else previews.
-    """
+def figure_section(number: int, results, out, quick: Optional[bool] = None,
+                   svg: bool = True) -> dict:
+    """Draw figure ``number`` from the saved results, save its images in ``out`` and return its
+    part of the page: ``{"number", "html", "kind"`` (``"full"``, ``"preview"``, ``"other"``: no
+    simulated data, or ``"missing"``), ``"campaigns"`` (the metadata row of each campaign read,
+    :func:`campaign_metadata`), ``"seconds"}``. Runs in this process or as a dask task."""
     import matplotlib
     matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
     from .figures import FIGURES, draw, image_name, load_data, save
-    from .figures.campaigns import ensure
+    from .series import _local_dask
+
+    t0 = time.perf_counter()
+    n, out = int(number), Path(out)
+    spec = FIGURES[n]
+    with _local_dask():   # in a dask worker, xarray's reads would lock through the scheduler
+        data = load_data(spec.campaigns, results, quick)
+        used = [campaign_metadata(c) for c in data.campaigns.values() if c is not None]
+        try:
+            res = draw(n, data=data)
+        except FileNotFoundError as err:
+            return {"number": n, "kind": "missing", "campaigns": used,
+                    "seconds": time.perf_counter() - t0,
+                    "html": f"<section id='fig{n:02d}'><h2>Fig. {n}</h2><p>"
+                            f"{html.escape(spec.caption)}</p><p class='note'>not drawn: "
+                            f"{html.escape(str(err))}; run <code>granwall figure {n}</code>."
+                            "</p></section>", "error": str(err)}
+    try:
+        save(res, out, n, formats=("png", "svg", "pdf") if svg else ("png",))
+    finally:
+        plt.close(res.fig)
+    preview = res.preview is not None
+    kinds = sorted({"quick preview" if c.quick else "full runs"
+                    for c in data.campaigns.values() if c is not None})
+    src = ", ".join(f"campaigns/{c}.toml" for c in spec.campaigns) or "no campaign"
+    notes = "".join(f"<li>{html.escape(t)}</li>" for t in res.notes)
+    png = image_name(n, "png", preview)
+    vec = (f"vector images: <a href='{image_name(n, 'svg', preview)}'>SVG</a>, "
+           f"<a href='{image_name(n, 'pdf', preview)}'>PDF</a>" if svg else "")
+    stamp = (f"<p class='preview'>preview: {res.preview:g} wall collisions per particle "
+             "(not the paper's run length)</p>" if preview else "")
+    section = (
+        f"<section id='fig{n:02d}'><h2>Fig. {n}</h2>{stamp}"
+        f"<img src='{png}' alt='Fig. {n}'>"
+        f"<p>{html.escape(spec.caption)}</p>"
+        + f"<p class='note'>data: {html.escape(src)} ({', '.join(kinds) or '–'}); "
+        + vec + "</p>"
+        + claims_html(res, n)
+        + (f"<ul class='note'>{notes}</ul>" if notes else "")
+        + f"<details><summary>numbers ({len(res.rows)} rows)</summary>"
+        + table_html(res.rows) + "</details></section>")
+    return {"number": n, "html": section, "campaigns": used,
+            "kind": "preview" if preview else "full" if res.from_runs else "other",
+            "seconds": time.perf_counter() - t0}
+
+
+def build(results, out="report", *, numbers=None, quick: Optional[bool] = None,
+          run: bool = False, workers: Optional[int] = None, svg: bool = True,
+          refit: bool = True, progress=print, client=None) -> Path:
+    """Write ``out/index.html`` and ``out/figNN.png`` for every figure with results.
+
+    ``svg``: also write and link ``figNN.svg``; ``refit``: refit Eqs. (25)-(29) to fig02-fig04.
+    ``run``: run the campaigns whose results are missing first (``quick`` previews when
+    ``quick`` is true). ``quick=None`` uses full runs where they exist, else previews.
+
+    Full runs (``run`` without ``quick``) go to one dask client (``client``, default a
+    LocalCluster of ``workers`` processes): every campaign's points at once
+    (:func:`granwall.figures.campaigns.ensure_all`), and each figure drawn there as a task as
+    soon as its campaigns are done, beside the points still running. Otherwise the previews
+    run campaign by campaign in this process and the figures are drawn here, one by one.
+    ``out/timings.json`` records the seconds of each figure's drawing and of the whole build.
+    """
+    from .figures import FIGURES
 
     t0 = time.perf_counter()
     results, out = Path(results), Path(out)
     out.mkdir(parents=True, exist_ok=True)
     numbers = sorted(numbers or FIGURES)
-    sections, missing, full, previews, other = [], [], [], [], []
-    if run:
-        from .figures.registry import campaigns_needed
-        from .figures.campaigns import complete, folder, load as load_matrix
-        for name in campaigns_needed(numbers):
-            if quick and complete(load_matrix(name), folder(results, name, False)):
-                continue              # full runs exist: the preview is not needed
-            progress(f"campaign {name} ...")
-            ensure(name, results, quick=bool(quick), workers=workers, progress_bar=False)
-    if quick:
-        quick = None                  # draw from full runs where they exist, else previews
-    used = {}
+    draw_quick = None if quick else quick   # draw from full runs where they exist, else previews
+    parts: dict = {}
+    refit_part = None
+    if run and not quick:
+        parts, refit_part = _run_and_draw(numbers, results, out, workers, svg, refit, client,
+                                          progress)
+    else:
+        if run:
+            from .figures.campaigns import complete, ensure, folder, load as load_matrix
+            from .figures.registry import campaigns_needed
+            for name in campaigns_needed(numbers):
+                if quick and complete(load_matrix(name), folder(results, name, False)):
+                    continue              # full runs exist: the preview is not needed
+                progress(f"campaign {name} ...")
+                ensure(name, results, quick=bool(quick), workers=workers, progress_bar=False)
+        for n in numbers:
+            parts[n] = figure_section(n, results, out, draw_quick, svg)
+            if parts[n]["kind"] != "missing":
+                progress(f"Fig. {n} drawn")
+    if refit and refit_part is None:
+        refit_part = refit_html(results, draw_quick)
+    by_kind: dict = {"missing": [], "full": [], "preview": [], "other": []}
+    used: dict = {}
     for n in numbers:
-        spec = FIGURES[n]
-        data = load_data(spec.campaigns, results, quick)
-        for name, c in data.campaigns.items():
-            if c is not None:
-                used[c.folder] = c
-        try:
-            res = draw(n, data=data)
-        except FileNotFoundError as err:
-            missing.append((n, str(err)))
-            sections.append(f"<section id='fig{n:02d}'><h2>Fig. {n}</h2><p>{html.escape(spec.caption)}"
-                            f"</p><p class='note'>not drawn: {html.escape(str(err))}; run "
-                            f"<code>granwall figure {n}</code>.</p></section>")
-            continue
-        save(res, out, n, formats=("png", "svg", "pdf") if svg else ("png",))
-        preview = res.preview is not None
-        (previews if preview else full if res.from_runs else other).append(n)
-        kinds = sorted({"quick preview" if c.quick else "full runs"
-                        for c in data.campaigns.values() if c is not None})
-        src = ", ".join(f"campaigns/{c}.toml" for c in spec.campaigns) or "no campaign"
-        notes = "".join(f"<li>{html.escape(t)}</li>" for t in res.notes)
-        png = image_name(n, "png", preview)
-        vec = (f"vector images: <a href='{image_name(n, 'svg', preview)}'>SVG</a>, "
-               f"<a href='{image_name(n, 'pdf', preview)}'>PDF</a>" if svg else "")
-        stamp = (f"<p class='preview'>preview: {res.preview:g} wall collisions per particle "
-                 "(not the paper's run length)</p>" if preview else "")
-        sections.append(
-            f"<section id='fig{n:02d}'><h2>Fig. {n}</h2>{stamp}"
-            f"<img src='{png}' alt='Fig. {n}'>"
-            f"<p>{html.escape(spec.caption)}</p>"
-            + f"<p class='note'>data: {html.escape(src)} ({', '.join(kinds) or '–'}); "
-            + vec + "</p>"
-            + claims_html(res, n)
-            + (f"<ul class='note'>{notes}</ul>" if notes else "")
-            + f"<details><summary>numbers ({len(res.rows)} rows)</summary>"
-            + table_html(res.rows) + "</details></section>")
-        progress(f"Fig. {n} drawn")
-    meta = [campaign_metadata(c) for c in used.values()]
+        by_kind[parts[n]["kind"]].append(n)
+        for meta in parts[n]["campaigns"]:
+            used.setdefault(meta["campaign"], meta)
+    meta = list(used.values())
     total_wall = sum(m["wall time [s]"] for m in meta)
     index = [f"<li><a href='#fig{n:02d}'>Fig. {n}</a></li>" for n in numbers]
+    seconds = time.perf_counter() - t0
     page = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
 <title>granwall: the figures of Louge (1994) from our runs</title><style>{CSS}</style></head><body>
 <h1>The figures of Louge, Phys. Fluids 6, 2253 (1994), redrawn from granwall runs</h1>
 <p>granwall {html.escape(__version__)}; built {time.strftime('%Y-%m-%d %H:%M:%S')} from
-<code>{html.escape(str(results))}</code>; of {len(numbers)} figures, {len(full)} drawn from full
-runs, {len(previews)} from previews (short runs, stamped "preview" and saved as
-<code>figNN.quick.png</code>), {len(other)} without simulated data (a sketch), {len(missing)} not
+<code>{html.escape(str(results))}</code>; of {len(numbers)} figures, {len(by_kind['full'])} drawn from full
+runs, {len(by_kind['preview'])} from previews (short runs, stamped "preview" and saved as
+<code>figNN.quick.png</code>), {len(by_kind['other'])} without simulated data (a sketch), {len(by_kind['missing'])} not
 drawn.
 Simulated points carry their standard errors (jackknife over batches). Each figure is scored only
 where the paper makes a claim about it, in the paper's words and with its definitions; "dev" is
 (measured - reference) / error, shaded beyond 2 and 3 errors in the rows a claim covers; rows
 outside every claim say "{NO_CLAIM}".</p>
 <ul style="columns:6">{''.join(index)}</ul>
-{''.join(sections)}
-<section><h2>Refit of the paper's constants</h2>{refit_html(results, quick) if refit else
+{''.join(parts[n]["html"] for n in numbers)}
+<section><h2>Refit of the paper's constants</h2>{refit_part if refit else
 "<p><em>refit not computed (refit=False)</em></p>"}</section>
 <section><h2>Runs</h2><p>{len(meta)} campaigns, {sum(m['points'] for m in meta)} points,
-{total_wall:.0f} s of wall time in the points (report drawn in {time.perf_counter() - t0:.1f} s).</p>
+{total_wall:.0f} s of wall time in the points (report drawn in {seconds:.1f} s).</p>
 {table_html(meta, max_rows=200)}</section></body></html>"""
     (out / "index.html").write_text(page, encoding="utf-8")
+    from .io import write_json
+    write_json(out / "timings.json", {"build_s": time.perf_counter() - t0,
+                                      "figures_s": {str(n): parts[n]["seconds"] for n in numbers}})
     return out / "index.html"
+
+
+#: dask priorities of the drawing tasks: above every point's (a figure whose campaigns are done
+#: is drawn next), the sketches (no campaign) below every point's (they fill idle workers)
+_FIGURE_PRIORITY, _SKETCH_PRIORITY = 1e15, -1.0
+
+
+def _run_and_draw(numbers, results, out, workers, svg, refit, client, progress):
+    """Run the full campaigns of ``numbers`` on one client and draw each figure (and the refit)
+    there as soon as the campaigns it reads are done; returns ``({number: section}, refit)``."""
+    from .figures import FIGURES
+    from .figures.campaigns import ensure_all
+    from .figures.registry import campaigns_needed
+    from .interrupts import install
+    from .quiet import quiet_stderr
+    from .sweep import DASK_LOG, _check_interrupt, local_client
+
+    results, out = results.resolve(), out.resolve()   # the workers' folders are absolute
+    names = campaigns_needed(numbers)
+    needs = {n: set(FIGURES[n].campaigns) for n in numbers}
+    if refit:
+        needs["refit"] = set(REFIT_CAMPAIGNS) & set(names)
+    done: set = set()
+    futures: dict = {}
+    results.mkdir(parents=True, exist_ok=True)
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(install())
+        own = client is None
+        if own:
+            stack.enter_context(quiet_stderr(results / DASK_LOG))
+            client = local_client(workers)
+            stack.callback(_close, client)
+
+        def submit_ready():
+            for key, need in list(needs.items()):
+                if need <= done:
+                    del needs[key]
+                    if key == "refit":
+                        f = client.submit(refit_html, results, None, pure=False,
+                                          priority=_FIGURE_PRIORITY)
+                    else:
+                        f = client.submit(figure_section, key, results, out, None, svg,
+                                          pure=False, priority=_FIGURE_PRIORITY if need
+                                          else _SKETCH_PRIORITY)
+                    futures[f] = key
+
+        def campaign_done(name, folder):
+            progress(f"campaign {name} done")
+            done.add(name)
+            submit_ready()
+
+        submit_ready()
+        ensure_all(names, results, quick=False, workers=workers, client=client,
+                   on_campaign=campaign_done)
+        from dask.distributed import as_completed
+        parts, refit_part = {}, None
+        ac = as_completed(list(futures), with_results=False)
+        pending = set(futures)
+        while pending:
+            _check_interrupt()
+            for f in ac.next_batch(block=False):
+                pending.discard(f)
+                key = futures[f]
+                if key == "refit":
+                    refit_part = f.result()
+                else:
+                    parts[key] = f.result()
+                    if parts[key]["kind"] != "missing":
+                        progress(f"Fig. {key} drawn")
+            if pending:
+                time.sleep(0.05)
+    return parts, refit_part
+
+
+def _close(client) -> None:
+    cluster = client.cluster
+    client.close()
+    cluster.close()
 
 
 # ---- the page in a real browser --------------------------------------------------------------

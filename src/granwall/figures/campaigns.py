@@ -121,3 +121,56 @@ def ensure(name: str, results=DEFAULT_RESULTS, *, quick: bool = False,
     if not rep.ok:
         raise RuntimeError(f"campaign {name}: {len(rep.failed)} points failed: {rep.failed[:3]}")
     return out
+
+
+def _pending(name: str, results, quick: bool, overrides, settings):
+    """``(matrix, folder, complete)`` of campaign ``name``; a preview folder made with other
+    settings is removed (as :func:`ensure` does), a full one refused."""
+    m = load(name, quick, overrides, settings)
+    out = folder(results, name, quick)
+    if complete(m, out):
+        return m, out, True
+    try:
+        for s in sweep.plan(m, out):
+            sweep.check_prepared(s)
+    except ConfigError:
+        if not quick:
+            raise
+        shutil.rmtree(out)        # a preview made with other settings: start it again
+    return m, out, False
+
+
+def ensure_all(names, results=DEFAULT_RESULTS, *, quick: bool = False,
+               overrides: Optional[list] = None, settings: QuickSettings = QUICK,
+               workers: Optional[int] = None, client=None,
+               on_campaign=None) -> dict:
+    """Run every campaign of ``names`` whose results are not complete, all on one dask client
+    (:func:`granwall.schedule.run_sweeps`: every point submitted at once, the longest chains
+    first); the results are those of :func:`ensure` campaign by campaign, bit for bit.
+
+    ``on_campaign(name, folder)`` is called in this process as soon as a campaign is complete
+    (at once for those complete already). Returns ``{name: folder}``; raises RuntimeError
+    naming the first campaign with failed points, after the others have run.
+    """
+    from ..schedule import run_sweeps
+    names = list(dict.fromkeys(names))
+    folders, items, by_out = {}, [], {}
+    for name in names:
+        m, out, done = _pending(name, results, quick, overrides, settings)
+        folders[name] = out
+        if done:
+            if on_campaign is not None:
+                on_campaign(name, out)
+        else:
+            items.append((m, out))
+            by_out[out.resolve()] = name
+    if items:
+        reports = run_sweeps(items, client=client, workers=workers, command="granwall report",
+                             log=Path(results) / sweep.DASK_LOG,
+                             on_sweep=None if on_campaign is None else
+                             lambda rep: rep.ok and on_campaign(by_out[rep.out], rep.out))
+        for rep in reports:
+            if not rep.ok:
+                raise RuntimeError(f"campaign {by_out[rep.out]}: {len(rep.failed)} points "
+                                   f"failed: {rep.failed[:3]}")
+    return folders
