@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import html
 import math
+import os
 import time
 from pathlib import Path
 from typing import Optional
@@ -318,11 +319,11 @@ def _run_and_draw(numbers, results, out, workers, svg, refit, client, progress):
                     del needs[key]
                     if key == "refit":
                         f = client.submit(refit_html, results, None, pure=False,
-                                          priority=_FIGURE_PRIORITY)
+                                          priority=_FIGURE_PRIORITY, key=_task_key("refit"))
                     else:
                         f = client.submit(figure_section, key, results, out, None, svg,
                                           pure=False, priority=_FIGURE_PRIORITY if need
-                                          else _SKETCH_PRIORITY)
+                                          else _SKETCH_PRIORITY, key=_task_key(key))
                     futures[f] = key
 
         def campaign_done(name, folder):
@@ -351,6 +352,18 @@ def _run_and_draw(numbers, results, out, workers, svg, refit, client, progress):
             if pending:
                 time.sleep(0.05)
     return parts, refit_part
+
+
+def _task_key(what) -> str:
+    """A dask key whose task group is this task alone: dask queues the tasks of a group larger
+    than twice the threads ("root-ish") until a worker has a free slot, which workers holding
+    the points never have, so that figures drawn as one group waited for the last point
+    (measured); ``granwall-draw-figXY``, the figure's number in letters (dask's group name
+    keeps only the alphabetic words of a key)."""
+    import string
+    name = what if isinstance(what, str) else "fig" + "".join(
+        string.ascii_lowercase[int(d)] for d in f"{int(what):02d}")
+    return f"granwall-draw-{name}-{os.urandom(4).hex()}"
 
 
 def _close(client) -> None:

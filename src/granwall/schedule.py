@@ -41,7 +41,8 @@ def point_cost(spec: PointSpec) -> float:
 
 
 def chain_priorities(specs: list[PointSpec]) -> dict[str, float]:
-    """Each point's priority: its cost plus the cost of the points after it in its series."""
+    """Each point's work left on its chain: its cost plus the cost of the points after it in
+    its series."""
     after: dict[str, list[PointSpec]] = {}
     for s in specs:
         if s.previous is not None:
@@ -57,6 +58,23 @@ def _point_task(spec: dict, previous=None, token: Optional[str] = None) -> bool:
     summary, so that the next point of a series, on whichever worker, waits for a token only."""
     run_point(spec, previous, token)
     return True
+
+
+def sweep_priorities(sweeps: list[list[PointSpec]]) -> dict[str, float]:
+    """The dask priority of every point of several sweeps: the sweeps one after the other, the
+    one with the longest chain first (a single long point, a long series), so that each
+    sweep's table, and what is drawn from it, is complete early rather than all at the end;
+    within a sweep, the work left on each point's chain (:func:`chain_priorities`). A worker
+    that the current sweep cannot use (its next series point is not ready) takes the next
+    sweep's points, so one-series sweeps run beside the others."""
+    left = [chain_priorities(specs) for specs in sweeps]
+    order = sorted(range(len(sweeps)), key=lambda k: -max(left[k].values(), default=0.0))
+    scale = 1.0 + max((v for d in left for v in d.values()), default=0.0)
+    out: dict[str, float] = {}
+    for rank, k in enumerate(order):
+        for folder, v in left[k].items():
+            out[folder] = (len(sweeps) - rank) * scale + v
+    return out
 
 
 @dataclass
@@ -156,7 +174,7 @@ def _run_all(client, jobs: list[_Sweep], retries: int, timeout: Optional[float],
              on_point) -> None:
     from dask.distributed import as_completed
     token = os.urandom(8).hex()   # this run's attempt: a point timed out in it is not re-run
-    prio = chain_priorities([s for j in jobs for s in j.specs])
+    prio = sweep_priorities([j.specs for j in jobs])
     futures = {}
     for j in jobs:
         by_folder = {}

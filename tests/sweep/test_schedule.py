@@ -64,6 +64,13 @@ def test_priorities_follow_the_work_left_on_each_chain(matrices, tmp_path):
                                    "axes": lone.axes})
     (p,) = schedule.chain_priorities(sweep.plan(long, tmp_path / "b")[:1]).values()
     assert p > max(firsts)
+    # several sweeps: one after the other, the one with the longest chain first
+    both = schedule.sweep_priorities([specs, sweep.plan(long, tmp_path / "b")])
+    assert min(both[s.folder] for s in sweep.plan(long, tmp_path / "b")) > \
+        max(both[s.folder] for s in specs)
+    short = schedule.sweep_priorities([specs, sweep.plan(lone, tmp_path / "c")])
+    assert min(short[s.folder] for s in specs) > \
+        max(short[s.folder] for s in sweep.plan(lone, tmp_path / "c"))
 
 
 def test_run_sweeps_equals_the_sweeps_one_by_one(matrices, tmp_path):
