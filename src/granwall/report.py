@@ -343,6 +343,8 @@ def _run_and_draw(numbers, results, out, workers, svg, refit, client, progress):
             for f in ac.next_batch(block=False):
                 pending.discard(f)
                 key = futures[f]
+                if f.status != "finished":
+                    _check_interrupt()   # a Ctrl-C that also ended the worker: stop, as asked
                 if key == "refit":
                     refit_part = f.result()
                 else:

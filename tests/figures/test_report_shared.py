@@ -82,3 +82,46 @@ def test_report_on_one_client_equals_campaign_by_campaign(tiny_campaigns, tmp_pa
                   progress=lambda s: None)
     assert sorted(p.stat().st_mtime_ns for p in shared.rglob("done.json")) == before
     assert _figures_part(page2) == _figures_part(page_ref)
+
+
+@pytest.mark.slow
+def test_ctrl_c_of_a_report_stays_one_line_and_the_rerun_gives_the_same_results(
+        tiny_campaigns, tmp_path):
+    """Ctrl-C (the whole process group, workers included) while the campaigns run on the
+    report's client: exit 130, one line, no traceback; running the report again completes it
+    with the results of an uninterrupted run (issue 12's contract, through ensure_all)."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    slow = tiny_campaigns / "fig02.toml"
+    slow.write_text(slow.read_text().replace("measure = 4", "measure = 40\ncheckpoint_every_s = 0.05"))
+    ref = tmp_path / "ref"
+    for name in TINY:
+        camp.ensure(name, ref, serial=True, progress_bar=False)
+    res = tmp_path / "res"
+    args = [sys.executable, "-m", "granwall", "report", "--results", str(res), "--out",
+            str(tmp_path / "rep"), "--workers", "2", "--figures", *map(str, FIGS)]
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    proc = subprocess.Popen(args, cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 180
+    while not list(res.glob("fig02/points/*/state.npz")):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "interrupted by SIGINT" in lines[0], err
+    assert "Traceback" not in err and (res / "dask.log").is_file()
+    assert not (tmp_path / "rep" / "index.html").exists()
+    rc = subprocess.run(args, cwd=tmp_path, env=env, capture_output=True, text=True,
+                        timeout=300)
+    assert rc.returncode == 0, rc.stderr
+    assert _summaries(res) == _summaries(ref)
