@@ -262,10 +262,12 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
             kind = io[o, O_EVK]
             p = io[o, O_EVP]
             if kind == EV_SPHERE:
+                # both lists' neighbours in flight during the collision law (the rows of the
+                # lists were asked for before the stale check)
+                prefetch_listed(o, io[o, O_NBN], pos, hpos, nb, N, IP)
+                prefetch_listed(p, io[p, O_NBN], pos, hpos, nb, N, IP)
                 if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
-                # p's neighbours in flight while o's are predicted
-                prefetch_listed(p, io[p, O_NBN], pos, hpos, nb, N, IP)
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
                 predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_BOTTOM:
