@@ -269,6 +269,15 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                 if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
+                if IP[I_PREFETCH] != 0:
+                    # the root now is most often the next event's object (p's new event is
+                    # rarely the earliest of all): its records in flight while p is predicted
+                    r = int(tree[1, 1])
+                    prefetch(fo, r)
+                    prefetch(io, r)
+                    prefetch(nb, r)
+                    if r < N:
+                        prefetch(pos, r)
                 predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_BOTTOM:
                 if _bottom(o, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
