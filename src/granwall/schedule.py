@@ -23,9 +23,8 @@ from typing import Callable, Optional
 
 from . import config as config_mod
 from .series import PointSpec, check_prepared, is_done, run_point
-from .sweep import (DASK_LOG, FAILED_FILE, Matrix, SweepReport, _check_interrupt,
-                    _expire_stalled, _failure, _write_plan, local_client, plan,
-                    write_results)
+from .sweep import (DASK_LOG, Matrix, SweepReport, _check_interrupt, _expire_stalled,
+                    _write_plan, local_client, plan, settle, submit_chained, write_results)
 
 #: a point's work besides its engine's (start, observers, files), in the units of point_cost:
 #: about 0.3 s, where the engine takes about 5e-5 s per sphere-wall impact (measured)
@@ -177,14 +176,8 @@ def _run_all(client, jobs: list[_Sweep], retries: int, timeout: Optional[float],
     prio = sweep_priorities([j.specs for j in jobs])
     futures = {}
     for j in jobs:
-        by_folder = {}
-        for s in j.todo:
-            prev = by_folder.get(s.previous) if s.previous is not None else None
-            f = client.submit(_point_task, s.to_dict(), prev, token, pure=False, retries=retries,
-                              priority=prio[s.folder],
-                              key=f"granwall-point-{s.index:05d}-{os.urandom(4).hex()}")
+        for f, s in submit_chained(client, _point_task, j.todo, token, retries, prio).items():
             futures[f] = (j, s)
-            by_folder[s.folder] = f
             j.pending.add(f)
     completed = 0
     expired: set[str] = set()
@@ -198,16 +191,11 @@ def _run_all(client, jobs: list[_Sweep], retries: int, timeout: Optional[float],
                 pending.discard(f)
                 j, s = futures[f]
                 j.pending.discard(f)
-                if f.status == "finished":
+                if settle(j.report, f, s):
                     j.report.completed += 1
                     completed += 1
                     if on_point is not None:
                         on_point(completed, s)
-                elif Path(s.folder, FAILED_FILE).is_file() or s.previous is None or \
-                        is_done(s.previous):
-                    j.report.failed.append((s.index, _failure(s, f.exception())))
-                else:
-                    j.report.blocked.append(s.index)
                 if not j.pending:
                     _finish(j, on_sweep)
             if not batch:

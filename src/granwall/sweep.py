@@ -409,19 +409,42 @@ def _run_serial(todo, report: SweepReport, completed, retries: int) -> None:
                     broken.add(s.folder)
 
 
-def _run_dask(client, todo, report: SweepReport, completed, retries: int,
-              timeout: Optional[float] = None) -> None:
-    from dask.distributed import as_completed
-    token = os.urandom(8).hex()  # this sweep's attempt: a point timed out in it is not re-run
+def submit_chained(client, task, todo, token: str, retries: int, priority=None) -> dict:
+    """Submit ``task(spec_dict, previous_future, token)`` for every point of ``todo``, each
+    point of a series after the one before it (its future passed as an argument, so that dask
+    runs them in order); ``priority`` maps a folder to its dask priority. Returns
+    {future: spec}."""
     futures = {}
     by_folder = {}
     for s in todo:
         prev = by_folder.get(s.previous) if s.previous is not None else None
-        f = client.submit(run_point, s.to_dict(), prev, token, pure=False,
-                          retries=retries,
-                          key=f"granwall-point-{s.index:05d}-{os.urandom(4).hex()}")
+        extra = {} if priority is None else {"priority": priority[s.folder]}
+        f = client.submit(task, s.to_dict(), prev, token, pure=False, retries=retries,
+                          key=f"granwall-point-{s.index:05d}-{os.urandom(4).hex()}", **extra)
         futures[f] = s
         by_folder[s.folder] = f
+    return futures
+
+
+def settle(report: SweepReport, future, spec: PointSpec) -> bool:
+    """A point's future is done: True if it finished; otherwise its point goes into
+    ``report`` as failed (it failed itself, or its series had nothing before it) or blocked
+    (an earlier point of its series failed)."""
+    if future.status == "finished":
+        return True
+    if Path(spec.folder, FAILED_FILE).is_file() or spec.previous is None or \
+            is_done(spec.previous):
+        report.failed.append((spec.index, _failure(spec, future.exception())))
+    else:
+        report.blocked.append(spec.index)
+    return False
+
+
+def _run_dask(client, todo, report: SweepReport, completed, retries: int,
+              timeout: Optional[float] = None) -> None:
+    from dask.distributed import as_completed
+    token = os.urandom(8).hex()  # this sweep's attempt: a point timed out in it is not re-run
+    futures = submit_chained(client, run_point, todo, token, retries)
     pending = set(futures)
     expired: set[str] = set()
     try:
@@ -433,13 +456,8 @@ def _run_dask(client, todo, report: SweepReport, completed, retries: int,
             for f in batch:
                 pending.discard(f)
                 s = futures[f]
-                if f.status == "finished":
+                if settle(report, f, s):
                     completed(s)
-                elif Path(s.folder, FAILED_FILE).is_file() or s.previous is None or \
-                        is_done(s.previous):
-                    report.failed.append((s.index, _failure(s, f.exception())))
-                else:
-                    report.blocked.append(s.index)
             if not batch:
                 if timeout:
                     _expire_stalled(client, [futures[f] for f in pending], timeout, token,

@@ -232,7 +232,8 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
             break
         T = t_next
         events += 1
-        if fo[o, O_XT] > fo[o, O_EVT]:
+        exits = fo[o, O_XT] <= fo[o, O_EVT]
+        if not exits:
             # a collision or a stale event: the partner's records and both lists in flight
             # during the stale check (a stale event wastes them)
             p = io[o, O_EVP]
@@ -246,7 +247,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                     prefetch(pos, p)
                     prefetch(spin, p)
                     prefetch(spin, o)
-        if fo[o, O_XT] <= fo[o, O_EVT]:
+        if exits:
             if not exit_shell(o, T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
                 # a list is full: stop before this event, unsynchronised, for the engine to
                 # grow the arrays and resume (IP[I_RESUME]) as if they had been large enough

@@ -346,7 +346,8 @@ def _compare_directly(o, n_o, n_old, io, nb, P):
 def _compare_by_marks(o, n_o, n_old, io, nb, P, IP):
     """The same flags as :func:`_compare_directly`, through a mark in each neighbour's record:
     the old neighbours get the mark `old`, those among the candidates then `kept` (cheaper
-    while every record is in the L2 cache: 11 % of a collision at N = 118)."""
+    while every record is in the L2 cache: the direct comparison cost 2.4 % of a collision at
+    N = 118)."""
     old = IP[I_EPOCH] + 2
     if old >= 2**30:  # marks are int32: restart them (once in 5e8 exits)
         for q in range(P):
@@ -387,10 +388,10 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     listed already and which old neighbours stay.
 
     Returns the number of newcomers, or -1, having changed nothing but the periodic wrap of o's
-    position, the marks and the scratch rows, if o's list, a new neighbour's list or o's new cell would
-    run out of room (IP[I_CAP], IP[I_CELL_CAP]): the caller stops without consuming the event,
-    grows the arrays (keeping their contents) and carries on, so that the trajectory is the one
-    that larger arrays would have given.
+    position, the marks and the scratch rows, if o's list, a new neighbour's list or o's new
+    cell would run out of room (IP[I_CAP], IP[I_CELL_CAP]): the caller stops without consuming
+    the event, grows the arrays (keeping their contents) and carries on, so that the trajectory
+    is the one that larger arrays would have given.
     """
     N, nx, ny, nz, cap, P = IP[I_N], IP[I_NX], IP[I_NY], IP[I_NZ], IP[I_CAP], IP[I_PTREE]
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
