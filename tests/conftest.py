@@ -1,4 +1,7 @@
 """Shared fixtures: small configurations and a compiled engine, once per session."""
+import os
+import signal
+
 import numpy as np
 import pytest
 
@@ -108,3 +111,22 @@ def _kill_after_checkpoints(cfg, out, chunks):
 def kill_after_checkpoints():
     """:func:`_kill_after_checkpoints`: a run killed right after its n-th checkpoint."""
     return _kill_after_checkpoints
+
+
+def _interrupt_group(proc, timeout=120):
+    """Ctrl-C as a terminal sends it: SIGINT to the whole process group of ``proc`` (started
+    with ``start_new_session=True``), then wait for it (SIGKILL to the group if it outlives
+    ``timeout`` seconds); returns its stderr."""
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    return err
+
+
+@pytest.fixture
+def interrupt_group():
+    """:func:`_interrupt_group`: a terminal's Ctrl-C to a subprocess's process group."""
+    return _interrupt_group

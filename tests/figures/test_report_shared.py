@@ -86,12 +86,11 @@ def test_report_on_one_client_equals_campaign_by_campaign(tiny_campaigns, tmp_pa
 
 @pytest.mark.slow
 def test_ctrl_c_of_a_report_stays_one_line_and_the_rerun_gives_the_same_results(
-        tiny_campaigns, tmp_path):
+        tiny_campaigns, tmp_path, interrupt_group):
     """Ctrl-C (the whole process group, workers included) while the campaigns run on the
     report's client: exit 130, one line, no traceback; running the report again completes it
     with the results of an uninterrupted run (issue 12's contract, through ensure_all)."""
     import os
-    import signal
     import subprocess
     import sys
     import time
@@ -110,12 +109,7 @@ def test_ctrl_c_of_a_report_stays_one_line_and_the_rerun_gives_the_same_results(
     while not list(res.glob("fig02/points/*/state.npz")):
         assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
         time.sleep(0.01)
-    os.killpg(proc.pid, signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
+    err = interrupt_group(proc)
     assert proc.returncode == 130, err
     lines = err.strip().splitlines()
     assert len(lines) == 1 and "interrupted by SIGINT" in lines[0], err

@@ -197,7 +197,8 @@ def test_a_stale_lock_of_a_dead_process_is_taken_over_with_a_message(tmp_path, c
 
 
 @pytest.mark.slow
-def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_line(tmp_path):
+def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_line(tmp_path,
+                                                                                interrupt_group):
     """A terminal's Ctrl-C signals every process of the foreground group, workers included:
     the sweep stops with one line and exit 130, and whatever the workers and nannies print as
     they die (tracebacks of their own KeyboardInterrupt, when the signal finds them busy) stays
@@ -212,12 +213,7 @@ def test_ctrl_c_of_a_dask_sweep_reaches_its_whole_process_group_and_stays_one_li
                             start_new_session=True)
     _wait_for(proc, lambda: any((out / "points").glob("*/state.npz"))
               if (out / "points").is_dir() else False, timeout=180)
-    os.killpg(proc.pid, signal.SIGINT)
-    try:
-        _, err = proc.communicate(timeout=120)
-    finally:
-        if proc.poll() is None:
-            os.killpg(proc.pid, signal.SIGKILL)
+    err = interrupt_group(proc)
     assert proc.returncode == 130, err
     _one_line(err, "interrupted by SIGINT", "resume with: granwall sweep")
     assert "Traceback" not in err and "KeyboardInterrupt" not in err
