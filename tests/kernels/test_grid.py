@@ -3,8 +3,12 @@ import itertools
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numba import njit
 
-from granwall.kernels.grid import build_disk_pair_list, build_pair_list, list_grid
+from granwall.kernels.grid import (build_disk_pair_list, build_pair_list, list_grid,
+                                   minimum_image, minimum_image_branchless)
 
 
 def brute_force_pairs(pos, box, cutoff, periodic=(True, False, True)):
@@ -53,3 +57,29 @@ def test_disk_list_equals_brute_force():
     pos3 = np.column_stack([hpos[:, 0], np.zeros(len(hpos)), hpos[:, 1]])
     assert got == brute_force_pairs(pos3, np.array([Lx, 1.0, Lz]), 1.3)
     assert len(got) == m
+
+
+@given(d=st.floats(-50.0, 50.0, allow_nan=False), L=st.floats(0.5, 40.0))
+@settings(max_examples=400, deadline=None)
+def test_branchless_minimum_image_is_the_branching_one(d, L):
+    """The event engine's branch-free minimum image returns the same double as the branching
+    one (d - L, d or d + L computed exactly), except -0.0 for +0.0, whose square is the same;
+    so the lists and predicted times it computes are the same bit for bit."""
+    got, want = _mi_both(d, L)
+    assert got == want
+    assert np.signbit(got) == np.signbit(want) or want == 0.0
+
+
+def test_branchless_minimum_image_at_the_edges():
+    for L in (5.9, 1.0, 12.0):
+        h = 0.5 * L
+        for d in (h, -h, np.nextafter(h, 0.0), np.nextafter(h, np.inf), np.nextafter(-h, 0.0),
+                  np.nextafter(-h, -np.inf), 0.0, -0.0, L, -L, 0.49 * L):
+            got, want = _mi_both(d, L)
+            assert got == want, (d, L)
+            assert np.signbit(got) == np.signbit(want) or want == 0.0, (d, L)
+
+
+@njit
+def _mi_both(d, L):
+    return minimum_image_branchless(d, L), minimum_image(d, L)

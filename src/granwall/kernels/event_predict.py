@@ -32,6 +32,7 @@ from numba import njit
 from .calendar import tree_init, tree_update
 from .events import hemisphere_time, pair_time_branchless
 from .grid import minimum_image as _mi
+from .grid import minimum_image_branchless as _mib
 from .layout import M_G, N_MATERIAL
 from .prefetch import prefetch, prefetch2
 
@@ -170,9 +171,9 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
         j = nb[o, m]
         if j < N:
             d = T - pos[j, P_T]
-            dx = _mi(x - (pos[j, 0] + (vel[j, 0] + hg * d) * d), Lx)
+            dx = _mib(x - (pos[j, 0] + (vel[j, 0] + hg * d) * d), Lx)
             dy = y - (pos[j, 1] + vel[j, 1] * d)
-            dz = _mi(z - (pos[j, 2] + vel[j, 2] * d), Lz)
+            dz = _mib(z - (pos[j, 2] + vel[j, 2] * d), Lz)
             wx = vx - (vel[j, 0] + g2 * d)
             wy = vy - vel[j, 1]
             wz = vz - vel[j, 2]
@@ -185,8 +186,8 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
         else:
             q = j - N
             d = T - hpos[q, H_T]
-            dx = _mi(x - (hpos[q, 0] + hvel[q, 0] * d), Lx)
-            dz = _mi(z - (hpos[q, 1] + hvel[q, 1] * d), Lz)
+            dx = _mib(x - (hpos[q, 0] + hvel[q, 0] * d), Lx)
+            dz = _mib(z - (hpos[q, 1] + hvel[q, 1] * d), Lz)
             wx = vx - hvel[q, 0]
             wz = vz - hvel[q, 1]
             if sphere:
@@ -436,9 +437,9 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                 jz = _column(iz, b, nz)
                 c = (jx * ny + jy) * nz + jz
                 for s in range(ccount[c]):
-                    dx = _mi(x - cells[c, s, 0], Lx)
+                    dx = _mib(x - cells[c, s, 0], Lx)
                     dy = y - cells[c, s, 1]
-                    dz = _mi(z - cells[c, s, 2], Lz)
+                    dz = _mib(z - cells[c, s, 2], Lz)
                     j = int(cells[c, s, 3])
                     nb[P, n_o] = j
                     n_o += (dx * dx + dy * dy + dz * dz < reach2) & (j != o)
