@@ -32,6 +32,7 @@ from .engines import make_engine
 from .faults import FaultChecks
 from .io import write_json
 from .measure import observers_for
+from .measure.segments import one_realization
 from .progress import PhaseBar
 from .run_summary import assemble, sphere_collisions, total_collisions
 from .state import State, initial_state
@@ -266,8 +267,9 @@ class CaseRun:
             t = time.perf_counter()
             for obs in self.observers:
                 obs.record(imp, self.state.time)
-            for obs in self.observers:
-                obs.sample(self.state)
+            with one_realization():
+                for obs in self.observers:
+                    obs.sample(self.state)
             p.realization += 1
             batch = min(p.realization * nb // self.n_realizations, nb - 1)
             for obs in self.observers:

@@ -154,3 +154,25 @@ def test_cap_fraction_kernel_and_numpy_agree():
         assert np.allclose(got, want, rtol=1e-14, atol=1e-15)
     assert fraction_below(0.5, 1.0) == 1.0 and fraction_below(0.5, 0.0) == 0.0
     assert fraction_below(0.5, 0.5) == pytest.approx(0.5, rel=1e-15)
+
+
+def test_wall_strip_moments_are_kept_only_within_one_realization():
+    """Inside one_realization the moments of a state are computed once (the wall fluxes and the
+    histograms share them) and each caller gets its own copy; outside it nothing is kept, so a
+    changed state gives new moments."""
+    from granwall import config
+    from granwall.measure import segments
+    from granwall.state import initial_state
+    s = initial_state(config.load(None))
+    s.pos[:40, 1] = np.linspace(0.5, 0.6, 40)   # spheres inside the strip
+    fresh = segments.wall_strip_moments(s, 0.12)
+    assert fresh[0] > 0
+    with segments.one_realization():
+        a = segments.wall_strip_moments(s, 0.12)
+        a += 1.0                                   # a caller's copy: the kept one is unchanged
+        b = segments.wall_strip_moments(s, 0.12)
+        assert np.array_equal(b, fresh)
+        assert not np.array_equal(segments.wall_strip_moments(s, 0.2), fresh)  # another width
+    s.vel[:40] *= 2.0
+    after = segments.wall_strip_moments(s, 0.12)
+    assert after[4] == pytest.approx(4.0 * fresh[4])
