@@ -9,14 +9,14 @@ from granwall.engines.event import EventDriven
 from granwall.state import initial_state
 
 
-def _run(cfg, prefetch_from, events):
+def _run(cfg, prefetch_from, events, merge_up_to=event_engine.MERGE_UP_TO):
     s = initial_state(cfg)
-    old = event_engine.PREFETCH_FROM
-    event_engine.PREFETCH_FROM = prefetch_from
+    old = event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO
+    event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO = prefetch_from, merge_up_to
     try:
         eng = EventDriven(cfg, s)
     finally:
-        event_engine.PREFETCH_FROM = old
+        event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO = old
     assert eng.IP[event_engine.ep.I_PREFETCH] == int(eng.P >= prefetch_from)
     for _ in range(3):
         eng.advance(max_iterations=events)
@@ -34,3 +34,21 @@ def test_prefetching_path_equals_the_plain_one(overrides):
     assert e1.last["crossings"] > 0 and e1.last["collisions"] > 0
     for name in ("pos", "vel", "spin", "hpos", "hvel", "counters", "clock"):
         assert np.array_equal(getattr(plain, name), getattr(fast, name)), name
+
+
+@pytest.mark.parametrize("overrides", [
+    [],                                                          # 3 x 3 x 3 cells -> 1 x 3 x 1
+    ["cell.Ly=22.3", "wall.mu=\"inf\"", "particles.mu=\"inf\""],  # 3 x 12 x 3 -> 1 x 12 x 1
+])
+def test_merged_periodic_axes_give_the_same_trajectory(overrides):
+    """A periodic axis of at most 3 cells is searched as one cell: the same candidates for each
+    new list, in another order, which could change a trajectory only through an exact tie
+    between two predicted times; none occurs here."""
+    cfg = config.load(overrides=['run.engine="event"'] + overrides)
+    grid, e0 = _run(cfg, 2**40, 20_000, merge_up_to=0)
+    merged, e1 = _run(cfg, 2**40, 20_000)
+    assert e0.IP[event_engine.ep.I_NX] == 3 and e1.IP[event_engine.ep.I_NX] == 1
+    assert e0.IP[event_engine.ep.I_NZ] == 3 and e1.IP[event_engine.ep.I_NZ] == 1
+    assert e1.last["crossings"] > 0 and e1.last["collisions"] > 0
+    for name in ("pos", "vel", "spin", "hpos", "hvel", "counters", "clock"):
+        assert np.array_equal(getattr(grid, name), getattr(merged, name)), name

@@ -49,6 +49,8 @@ CELL_ROOM = 16
 #: calendar's leaves, a power of two) up: below, every array sits in the L2 cache and the
 #: prefetches only cost (11 % of a collision at N = 118); same results either way
 PREFETCH_FROM = 4096
+#: periodic axes (x, z) of at most this many cells get one cell (event_params)
+MERGE_UP_TO = 3
 
 
 def shell_width(Lx: float, Lz: float) -> float:
@@ -89,6 +91,11 @@ def event_params(cfg: RunConfig, box: np.ndarray) -> tuple[np.ndarray, np.ndarra
     Lx, Ly, Lz = (float(b) for b in box)
     shell = shell_width(Lx, Lz)
     nx, ny, nz = (max(1, int(math.floor(L / (1.0 + shell)))) for L in (Lx, Ly, Lz))
+    # a periodic axis of at most 3 cells is one: a new list scans every column of it either
+    # way, and one loop over a column's members instead of three shorter ones saves two
+    # loop ends, mispredicted at random (same candidates, in another order)
+    nx = 1 if nx <= MERGE_UP_TO else nx
+    nz = 1 if nz <= MERGE_UP_TO else nz
     FP[ep.F_LX], FP[ep.F_LY], FP[ep.F_LZ] = Lx, Ly, Lz
     FP[ep.F_WX], FP[ep.F_WY], FP[ep.F_WZ] = Lx / nx, Ly / ny, Lz / nz
     FP[ep.F_SHELL] = shell
@@ -152,7 +159,8 @@ class EventDriven(EngineBase):
         self._io = _zeros((self.P, ep.N_IO), dtype=np.int32)
         nx, ny, nz = (int(v) for v in self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
         self._ncell = nx * ny * nz
-        self._alloc_cells(CELL_ROOM)
+        # room for twice the mean occupancy (merged axes make cells of many members)
+        self._alloc_cells(max(CELL_ROOM, 2 * (m // self._ncell) + 8))
         # one list per object, then scratch rows where a new list is gathered and compared
         self._nb = _zeros((self.P + ep.NB_SCRATCH, int(self.IP[ep.I_CAP])), dtype=np.int32)
         self._tree = _zeros((2 * self.P, 2))  # (key, id) per node
