@@ -57,8 +57,9 @@ N_FO = 8
 # neighbours, and a mark with which small cells compare a new list with the old one
 O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN, O_MARK = range(10)
 N_IO = 16
-# rows of the neighbour array after the P lists: a new list and two rows of flags (_new_shell)
-NB_SCRATCH = 3
+# rows of the neighbour array after the P lists: the candidates of a new list, two rows of
+# flags and the new list in its order (_new_shell)
+NB_SCRATCH = 4
 # kinds of collision
 EV_NONE, EV_SPHERE, EV_BOTTOM, EV_TOP, EV_HEMI, EV_HH = range(6)
 # statistics returned in `stats` (S_CROSSINGS counts shell exits)
@@ -299,13 +300,15 @@ def _leave_cell(o, io, cells, ccount, IP):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _drop(nb, io, j, o):
-    """Remove o from j's list (order is irrelevant: swap with the last entry)."""
+    """Remove o from j's list (order is irrelevant: swap with the last entry). The search has
+    no early exit, whose branch was mispredicted at a place that differs from drop to drop."""
     n = io[j, O_NBN]
+    at = -1
     for m in range(n):
-        if nb[j, m] == o:
-            nb[j, m] = nb[j, n - 1]
-            io[j, O_NBN] = n - 1
-            return
+        at = m if nb[j, m] == o else at
+    if at >= 0:
+        nb[j, at] = nb[j, n - 1]
+        io[j, O_NBN] = n - 1
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -360,9 +363,9 @@ def _compare_by_marks(o, n_o, n_old, io, nb, P, IP):
         io[nb[o, q], O_MARK] = old
     for m in range(n_o):
         j = nb[P, m]
-        listed = io[j, O_MARK] == old
-        if listed:
-            io[j, O_MARK] = kept
+        mark = io[j, O_MARK]
+        listed = mark == old
+        io[j, O_MARK] = kept if listed else mark  # a select, not a branch
         nb[P + 1, m] = listed
     for q in range(n_old):
         nb[P + 2, q] = io[nb[o, q], O_MARK] == kept
@@ -386,7 +389,8 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     1 + delta = 1.8 sigma whose centres are delta/2 apart share 83 % of their volume, so an
     exit changes about a sixth of a list; rewriting all of it cost 60 % of the cell scan,
     measured at N = 4,000.) The rows nb[P + 1] and nb[P + 2] hold which candidates were
-    listed already and which old neighbours stay.
+    listed already and which old neighbours stay, and nb[P + 3] the new list in its order, so
+    that placing it needs no branch on which candidates are new.
 
     Returns the number of newcomers, or -1, having changed nothing but the periodic wrap of o's
     position, the marks and the scratch rows, if o's list, a new neighbour's list or o's new
@@ -451,10 +455,20 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
         _compare_directly(o, n_o, n_old, io, nb, P)
     else:
         _compare_by_marks(o, n_o, n_old, io, nb, P, IP)
-    # the newcomers' lists must have room for o
+    # the new list, newcomers first, in the scratch row nb[P + 3] (branch-free: which
+    # candidates are new changes from exit to exit)
+    front, back = 0, n_o
     for m in range(n_o):
-        if nb[P + 1, m] == 0 and io[nb[P, m], O_NBN] + 1 >= full:
-            return -1
+        listed = nb[P + 1, m] != 0
+        back -= listed
+        nb[P + 3, back if listed else front] = nb[P, m]
+        front += 1 - listed
+    # the newcomers' lists must have room for o
+    short = False
+    for m in range(front):
+        short |= io[nb[P + 3, m], O_NBN] + 1 >= full
+    if short:
+        return -1
     # commit: leave the neighbours that left and the old cell, join the newcomers
     if pf:
         for m in range(n_old):
@@ -466,18 +480,13 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
             _drop(nb, io, nb[o, m], o)
     if io[o, O_CX] >= 0 and moving:
         _leave_cell(o, io, cells, ccount, IP)
-    front, back = 0, n_o
     for m in range(n_o):
-        j = nb[P, m]
-        if nb[P + 1, m] != 0:
-            back -= 1
-            nb[o, back] = j
-        else:
-            nb[o, front] = j
-            front += 1
-            n_j = io[j, O_NBN]
-            nb[j, n_j] = o
-            io[j, O_NBN] = n_j + 1
+        nb[o, m] = nb[P + 3, m]
+    for m in range(front):
+        j = nb[o, m]
+        n_j = io[j, O_NBN]
+        nb[j, n_j] = o
+        io[j, O_NBN] = n_j + 1
     io[o, O_NBN] = n_o
     fo[o, O_R0X], fo[o, O_R0Y], fo[o, O_R0Z] = x, y, z
     if moving:
