@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 from numba import njit
 
 from granwall.kernels.grid import (build_disk_pair_list, build_pair_list, list_grid,
-                                   minimum_image, minimum_image_branchless)
+                                   minimum_image, minimum_image_branchless,
+                                   minimum_image_distance)
 
 
 def brute_force_pairs(pos, box, cutoff, periodic=(True, False, True)):
@@ -83,3 +84,20 @@ def test_branchless_minimum_image_at_the_edges():
 @njit
 def _mi_both(d, L):
     return minimum_image_branchless(d, L), minimum_image(d, L)
+
+
+@njit
+def _distance_and_image(a, b, L):
+    return minimum_image_distance(a - b, L), minimum_image(a - b, L)
+
+
+@given(a=st.floats(0.0, 1.0, exclude_max=True), b=st.floats(0.0, 1.0, exclude_max=True),
+       L=st.floats(0.5, 40.0))
+@settings(max_examples=400, deadline=None)
+def test_minimum_image_distance_is_the_images_magnitude(a, b, L):
+    """For two coordinates in [0, L) (a new list's scan), min(|d|, L - |d|) is exactly the
+    magnitude of the minimum image, so the squared distances, and the lists, are the same bits."""
+    a, b = a * L, b * L
+    got, image = _distance_and_image(a, b, L)
+    assert got == abs(image)
+    assert got * got == image * image

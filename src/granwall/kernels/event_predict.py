@@ -33,6 +33,7 @@ from .calendar import tree_init, tree_update
 from .events import hemisphere_time, pair_time_branchless
 from .grid import minimum_image as _mi
 from .grid import minimum_image_branchless as _mib
+from .grid import minimum_image_distance as _mid
 from .layout import M_G, N_MATERIAL
 from .prefetch import prefetch, prefetch2
 
@@ -441,9 +442,9 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                 jz = _column(iz, b, nz)
                 c = (jx * ny + jy) * nz + jz
                 for s in range(ccount[c]):
-                    dx = _mib(x - cells[c, s, 0], Lx)
+                    dx = _mid(x - cells[c, s, 0], Lx)
                     dy = y - cells[c, s, 1]
-                    dz = _mib(z - cells[c, s, 2], Lz)
+                    dz = _mid(z - cells[c, s, 2], Lz)
                     j = int(cells[c, s, 3])
                     nb[P, n_o] = j
                     n_o += (dx * dx + dy * dy + dz * dz < reach2) & (j != o)

@@ -75,6 +75,15 @@ def minimum_image_branchless(d, L):
     return d + L * (np.float64(d < -h) - np.float64(d > h))
 
 
+@njit(cache=True, inline='always')
+def minimum_image_distance(d, L):
+    """``|minimum_image(d, L)|`` for ``|d| <= L`` (two coordinates in [0, L)): min(|d|, L - |d|),
+    the same double (L - |d| is exact there, as d - L and d + L are), in three operations
+    instead of seven, for a new list's scan, where only the square counts."""
+    a = abs(d)
+    return min(a, L - a)
+
+
 @njit(cache=True, inline="always")
 def _push(pairs, count, i, j):
     """Append the pair (i, j) if there is room; the count goes on, so an overflow is seen."""
