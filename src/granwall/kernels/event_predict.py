@@ -135,8 +135,12 @@ def _exit_time(sx, sy, sz, vx, vy, vz, R, hg):
             return INF
         b = sx * vx + sy * vy + sz * vz
         c = s2 - R * R  # < 0
-        return -c / (b + math.sqrt(b * b - v2 * c)) if b > 0.0 else \
-            (-b + math.sqrt(b * b - v2 * c)) / v2
+        # both forms of the root, and a select: the sign of b is a coin toss from exit to
+        # exit, and its branch was mispredicted half the time
+        q = math.sqrt(b * b - v2 * c)
+        ahead = -c / (b + q)
+        behind = (-b + q) / v2
+        return ahead if b > 0.0 else behind
     q = R - math.sqrt(s2)
     v = math.sqrt(v2)
     return 2.0 * q / (v + math.sqrt(v2 + 4.0 * abs(hg) * q))
@@ -223,13 +227,11 @@ def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     Ly = FP[F_LY]
     x, y, z, vx, vy, vz = _state_at(o, T, pos, vel, hpos, hvel, N, Ly, 0.5 * FP[M_G])
     bt, bk = INF, EV_NONE
-    if o < N:
-        if vy < 0.0:
-            bt = T + max((0.5 - y) / vy, 0.0)
-            bk = EV_BOTTOM
-        elif vy > 0.0:
-            bt = T + max((Ly - 0.5 - y) / vy, 0.0)
-            bk = EV_TOP
+    if o < N:  # the wall it moves towards, by selects (up or down is a coin toss)
+        down = vy < 0.0
+        wall = T + max(((0.5 - y) if down else (Ly - 0.5 - y)) / vy, 0.0)
+        bt = INF if vy == 0.0 else wall
+        bk = EV_BOTTOM if down else (EV_TOP if vy > 0.0 else EV_NONE)
     nt, nk, bp = _nearest(o, T, io[o, O_NBN], x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP,
                           IP, N)
     if nt < bt:
