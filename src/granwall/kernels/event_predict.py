@@ -202,8 +202,12 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
             else:
                 t = pair_time_branchless(dx, 0.0, dz, wx, 0.0, wz)
                 k = EV_HH
-        if T + t < bt:
-            bt, bk, bp = T + t, k, j
+        # selects, not a branch: a new earliest time turns up at random places in the list
+        tt = T + t
+        better = tt < bt
+        bk = k if better else bk
+        bp = j if better else bp
+        bt = tt if better else bt
     return bt, bk, bp
 
 
