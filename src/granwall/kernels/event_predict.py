@@ -30,7 +30,7 @@ import numpy as np
 from numba import njit
 
 from .calendar import tree_init, tree_update
-from .events import hemisphere_time, pair_time_branchless
+from .events import hemisphere_time, hemisphere_time_flat, pair_time_branchless
 from .grid import minimum_image as _mi
 from .grid import minimum_image_branchless as _mib
 from .grid import minimum_image_distance as _mid
@@ -170,6 +170,7 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
     Lx, Ly, Lz = FP[F_LX], FP[F_LY], FP[F_LZ]
     hg = 0.5 * FP[M_G]
     g2 = 2.0 * hg
+    flat = hg == 0.0  # no gravity: sphere-hemisphere times without branches
     sphere = o < N
     bt, bk, bp = INF, EV_NONE, -1
     prefetch_listed(o, n, pos, hpos, nb, N, IP)  # all in flight before the first is needed
@@ -187,7 +188,8 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
                 t = pair_time_branchless(dx, dy, dz, wx, wy, wz)
                 k = EV_SPHERE
             else:  # the sphere's side: separation sphere - hemisphere
-                t = hemisphere_time(-dx, -dy, -dz, -wx, -wy, -wz, hg)
+                t = hemisphere_time_flat(-dx, -dy, -dz, -wx, -wy, -wz) if flat else \
+                    hemisphere_time(-dx, -dy, -dz, -wx, -wy, -wz, hg)
                 k = EV_HEMI
         else:
             q = j - N
@@ -197,7 +199,8 @@ def _nearest(o, T, n, x, y, z, vx, vy, vz, pos, vel, hpos, hvel, nb, FP, IP, N):
             wx = vx - hvel[q, 0]
             wz = vz - hvel[q, 1]
             if sphere:
-                t = hemisphere_time(dx, y - Ly, dz, wx, vy, wz, hg)
+                t = hemisphere_time_flat(dx, y - Ly, dz, wx, vy, wz) if flat else \
+                    hemisphere_time(dx, y - Ly, dz, wx, vy, wz, hg)
                 k = EV_HEMI
             else:
                 t = pair_time_branchless(dx, 0.0, dz, wx, 0.0, wz)

@@ -68,6 +68,17 @@ def pair_time_branchless(dx, dy, dz, vx, vy, vz):
     return t if hit else INF
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def hemisphere_time_flat(dx, dy, dz, wx, wy, wz):
+    """:func:`hemisphere_time` without gravity (a = 0) and without branches, for the engine's
+    inner loop (equal to it on every input, tested): the pair's time, or ``inf`` for a pair
+    that overlaps by more than round-off (left to separate freely). A sphere's hemisphere
+    neighbours and a hemisphere's sphere neighbours took the branches of :func:`pair_time`."""
+    t = pair_time_branchless(dx, dy, dz, wx, wy, wz)
+    c = dx * dx + dy * dy + dz * dz - 1.0
+    return INF if c < _ROUNDOFF_C else t
+
+
 @njit(cache=True)
 def _f(t, dx, dy, dz, wx, wy, wz, a):
     """|d(t)|^2 - 1 for d(t) = d + w t + a t^2 e_x, in the geometric (accurate) form."""
