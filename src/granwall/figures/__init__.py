@@ -115,13 +115,23 @@ def save(result: FigureResult, out_dir, number: int, formats=FORMATS,
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = []
-    for ext in formats:
-        p = out_dir / image_name(number, ext, result.preview is not None)
-        tmp = p.with_name(f".{p.name}.tmp")
-        result.fig.savefig(tmp, format=ext, dpi=dpi if ext == "png" else None,
-                           bbox_inches="tight", pad_inches=0.05)
-        tmp.replace(p)          # atomic: a reader never sees half an image
-        paths.append(p)
+    fig = result.fig
+    engine = fig.get_layout_engine()
+    try:
+        for k, ext in enumerate(formats):
+            p = out_dir / image_name(number, ext, result.preview is not None)
+            tmp = p.with_name(f".{p.name}.tmp")
+            fig.savefig(tmp, format=ext, dpi=dpi if ext == "png" else None,
+                        bbox_inches="tight", pad_inches=0.05)
+            tmp.replace(p)          # atomic: a reader never sees half an image
+            paths.append(p)
+            if k == 0 and engine is not None:
+                # the layout is the first image's: constrained layout ran at every draw, twice
+                # per image, a third of a figure's time (the text's extents barely depend on dpi)
+                fig.set_layout_engine("none")
+    finally:
+        if engine is not None and fig.get_layout_engine() is not engine:
+            fig.set_layout_engine(engine)
     return paths
 
 
