@@ -100,6 +100,8 @@ def write_netcdf(path, dataset) -> Path:
     netCDF-3 through scipy, not netCDF-4 through h5netcdf: a point's profiles.nc (37 small
     float64 variables) took 204 ms to write through HDF5 against 11 ms (measured), 20-40 % of a
     sweep point's time; every netCDF reader (xarray, netCDF4, ncdump) opens either format.
+    The file is made in memory and written in one piece: the same bytes, without xarray's file
+    manager and its locks (a point's profiles.nc took 14 ms through a path).
     """
-    return _atomic(Path(path), lambda tmp: dataset.to_netcdf(tmp, engine="scipy",
-                                                             format="NETCDF3_64BIT"))
+    data = bytes(dataset.to_netcdf(engine="scipy", format="NETCDF3_64BIT"))
+    return _atomic(Path(path), lambda tmp: Path(tmp).write_bytes(data))
