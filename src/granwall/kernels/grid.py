@@ -77,9 +77,10 @@ def minimum_image_branchless(d, L):
 
 @njit(cache=True, inline='always')
 def minimum_image_distance(d, L):
-    """``|minimum_image(d, L)|`` for ``|d| <= L`` (two coordinates in [0, L)): min(|d|, L - |d|),
-    the same double (L - |d| is exact there, as d - L and d + L are), in three operations
-    instead of seven, for a new list's scan, where only the square counts."""
+    """``abs(minimum_image(d, L))`` for ``abs(d) <= L`` (two coordinates in [0, L)):
+    ``min(abs(d), L - abs(d))``, the same double (``L - abs(d)`` is exact there, as d - L and
+    d + L are), in three operations instead of seven, for a new list's scan, where only the
+    square counts."""
     a = abs(d)
     return min(a, L - a)
 
