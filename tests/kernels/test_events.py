@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from granwall.kernels.events import (hemisphere_time, hemisphere_time_flat, pair_time,
+from granwall.kernels.events import (_ROUNDOFF_C, hemisphere_time, hemisphere_time_flat, pair_time,
                                      pair_time_branchless)
 
 DT = 2e-4        # brute-force step [sigma/sqrt(T0)]
@@ -91,21 +91,26 @@ def test_branchless_pair_time_equals_pair_time():
     assert np.array_equal(got, want)
 
 
-def test_branchless_hemisphere_time_equals_hemisphere_time_without_gravity():
-    """Without gravity the engine's inner loop uses the branch-free sphere-hemisphere time: it
-    must equal hemisphere_time(..., a=0) bit for bit, round-off overlaps (which collide now)
-    and deeper ones (left to separate: inf) included."""
+def test_hemisphere_time_without_gravity_is_the_masked_pair_time():
+    """Without gravity hemisphere_time (and hemisphere_time_flat, which the engine inlines) take
+    the branch-free pair time: they must equal the branching definition (pair_time, and inf
+    beyond a round-off overlap) bit for bit, round-off overlaps (which collide now) and deeper
+    ones (left to separate: inf) included."""
     rng = np.random.default_rng(11)
     d, w, _ = _random_cases(rng, 2000, 0.0)
     d = d * rng.uniform(0.8, 2.5, size=(len(d), 1)) / np.linalg.norm(d, axis=1, keepdims=True)
     d[:20] /= np.linalg.norm(d[:20], axis=1, keepdims=True)           # touching
     d[20:40] *= (1.0 - rng.uniform(0.0, 2e-9, size=(20, 1)))          # within round-off
     w[40:50] = 0.0
-    got = np.array([hemisphere_time_flat(*d[k], *w[k]) for k in range(len(d))])
-    want = np.array([hemisphere_time(*d[k], *w[k], 0.0) for k in range(len(d))])
+    got = np.array([hemisphere_time(*d[k], *w[k], 0.0) for k in range(len(d))])
+    c = [x * x + y * y + z * z - 1.0 for x, y, z in d]   # as hemisphere_time has it
+    want = np.array([math.inf if c[k] < _ROUNDOFF_C else pair_time(*d[k], *w[k])
+                     for k in range(len(d))])
     assert np.isfinite(want).sum() > 300 and (want == 0.0).sum() > 10
     assert np.isinf(want[np.linalg.norm(d, axis=1) < 0.99]).all()
     assert np.array_equal(got, want)
+    flat = np.array([hemisphere_time_flat(*d[k], *w[k]) for k in range(len(d))])
+    assert np.array_equal(flat, want)
 
 
 @pytest.mark.parametrize("gravity", [0.0, 0.3, 2.0, 10.0])

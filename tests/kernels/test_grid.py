@@ -66,9 +66,7 @@ def test_branchless_minimum_image_is_the_branching_one(d, L):
     """The event engine's branch-free minimum image returns the same double as the branching
     one (d - L, d or d + L computed exactly), except -0.0 for +0.0, whose square is the same;
     so the lists and predicted times it computes are the same bit for bit."""
-    got, want = _mi_both(d, L)
-    assert got == want
-    assert np.signbit(got) == np.signbit(want) or want == 0.0
+    _assert_same_image(d, L)
 
 
 def test_branchless_minimum_image_at_the_edges():
@@ -76,9 +74,13 @@ def test_branchless_minimum_image_at_the_edges():
         h = 0.5 * L
         for d in (h, -h, np.nextafter(h, 0.0), np.nextafter(h, np.inf), np.nextafter(-h, 0.0),
                   np.nextafter(-h, -np.inf), 0.0, -0.0, L, -L, 0.49 * L):
-            got, want = _mi_both(d, L)
-            assert got == want, (d, L)
-            assert np.signbit(got) == np.signbit(want) or want == 0.0, (d, L)
+            _assert_same_image(d, L)
+
+
+def _assert_same_image(d, L):
+    got, want = _mi_both(d, L)
+    assert got == want, (d, L)
+    assert np.signbit(got) == np.signbit(want) or want == 0.0, (d, L)
 
 
 @njit

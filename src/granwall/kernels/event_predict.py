@@ -31,7 +31,6 @@ from numba import njit
 
 from .calendar import tree_init, tree_update
 from .events import hemisphere_time, hemisphere_time_flat, pair_time_branchless
-from .grid import minimum_image as _mi
 from .grid import minimum_image_branchless as _mib
 from .grid import minimum_image_distance as _mid
 from .layout import M_G, N_MATERIAL

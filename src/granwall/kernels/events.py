@@ -70,10 +70,10 @@ def pair_time_branchless(dx, dy, dz, vx, vy, vz):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def hemisphere_time_flat(dx, dy, dz, wx, wy, wz):
-    """:func:`hemisphere_time` without gravity (a = 0) and without branches, for the engine's
-    inner loop (equal to it on every input, tested): the pair's time, or ``inf`` for a pair
-    that overlaps by more than round-off (left to separate freely). A sphere's hemisphere
-    neighbours and a hemisphere's sphere neighbours took the branches of :func:`pair_time`."""
+    """:func:`hemisphere_time` without gravity (a = 0), branch-free and inlined in the engine's
+    prediction loop: :func:`pair_time` (equal to it on every input, tested), or ``inf`` for a
+    pair that overlaps by more than round-off (left to separate freely). A sphere's hemisphere
+    neighbours and a hemisphere's sphere neighbours took the branches of pair_time."""
     t = pair_time_branchless(dx, dy, dz, wx, wy, wz)
     c = dx * dx + dy * dy + dz * dz - 1.0
     return INF if c < _ROUNDOFF_C else t
@@ -153,7 +153,7 @@ def _pick5(k, c0, c1, c2, c3, c4, n):
     return c2 if k == 2 else c3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def hemisphere_time(dx, dy, dz, wx, wy, wz, a):
     """Time until a sphere and a hemisphere touch (centre distance 1).
 
@@ -168,7 +168,7 @@ def hemisphere_time(dx, dy, dz, wx, wy, wz, a):
 
     Notes
     -----
-    With a = 0 this is :func:`pair_time`. Otherwise ``f(t) = |d(t)|^2 - 1`` is a quartic. Its roots are
+    With a = 0 this is :func:`pair_time` (:func:`hemisphere_time_flat`, branch-free). Otherwise ``f(t) = |d(t)|^2 - 1`` is a quartic. Its roots are
     isolated exactly, with no chance of missing one: contact needs ``|d_y|, |d_z|, |d_x| <= 1``, which
     bounds the search to one finite window; f'' is a quadratic whose roots (closed form) split the
     window into pieces where f' is monotone; the roots of f' there (bisection) split it into pieces
@@ -177,11 +177,11 @@ def hemisphere_time(dx, dy, dz, wx, wy, wz, a):
     overlapping by round-off (possible only with gravity) collides at its turning point; a pair
     that overlaps by more is left to separate freely and meets again at its next entry root.
     """
+    if a == 0.0:
+        return hemisphere_time_flat(dx, dy, dz, wx, wy, wz)
     f0 = dx * dx + dy * dy + dz * dz - 1.0
     fp0 = dx * wx + dy * wy + dz * wz
     ghost = f0 < _ROUNDOFF_C
-    if a == 0.0:
-        return INF if ghost else pair_time(dx, dy, dz, wx, wy, wz)
     if f0 <= 0.0 and fp0 < 0.0 and not ghost:
         return 0.0
     lo, hi = 0.0, INF
