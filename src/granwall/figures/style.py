@@ -88,10 +88,55 @@ def plain(text: str) -> str:
 
 
 def apply() -> None:
-    """Set the package style in matplotlib's rcParams (figures are drawn off-screen, Agg)."""
+    """Set the package style in matplotlib's rcParams (figures are drawn off-screen, Agg), and
+    share mathtext's layouts between renderers (:func:`share_mathtext_layouts`)."""
     import matplotlib
     matplotlib.use("Agg", force=False)
     matplotlib.rcParams.update(RC)
+    share_mathtext_layouts()
+
+
+#: how many mathtext layouts are kept (the report's 33 figures lay out 393 distinct ones)
+MATHTEXT_LAYOUTS = 2048
+
+
+def share_mathtext_layouts(size: int = MATHTEXT_LAYOUTS) -> bool:
+    """Let every renderer reuse a mathtext label laid out by another; True once in place.
+
+    matplotlib caches a label's layout per parser object, 50 of them, and makes a parser for
+    each renderer: the PNG, the SVG and the PDF of a figure, and the constrained layout's
+    measuring, each lay out every label again. Drawing the report's 33 figures parsed 1,659
+    labels of which 393 differ, and parsing was about a quarter of the drawing time (measured,
+    matplotlib 3.11). The layout depends on the parser only through its output type, so this
+    keys one shared cache on that and on the label, dpi, font, antialiasing and hinting that
+    matplotlib's own cache uses: the images are the same bytes. Where matplotlib's private
+    ``MathTextParser._parse_cached`` is not the cached function it was, nothing is changed.
+    """
+    import functools
+
+    from matplotlib.mathtext import MathTextParser
+
+    current = getattr(MathTextParser, "_parse_cached", None)
+    if getattr(current, "granwall_shared", False):
+        return True
+    layout = getattr(current, "__wrapped__", None)
+    if layout is None or not hasattr(current, "cache_info"):
+        return False
+    parsers: dict = {}
+
+    @functools.lru_cache(size)
+    def shared(output_type, s, dpi, prop, antialiased, load_glyph_flags):
+        return layout(parsers[output_type], s, dpi, prop, antialiased, load_glyph_flags)
+
+    def parse_cached(self, s, dpi, prop, antialiased, load_glyph_flags):
+        parsers.setdefault(self._output_type, self)
+        return shared(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+
+    parse_cached.granwall_shared = True
+    parse_cached.cache_info = shared.cache_info
+    parse_cached.original = current
+    MathTextParser._parse_cached = parse_cached
+    return True
 
 
 def legend(ax, *, right_axis: bool = False, ncol: int = 1, where: str = "right"):
