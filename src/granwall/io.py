@@ -5,6 +5,7 @@ never sees half a file and an interrupted write leaves the previous version inta
 """
 from __future__ import annotations
 
+import io
 import json
 import math
 import os
@@ -24,6 +25,26 @@ def _atomic(path: Path, write) -> Path:
         write(tmp)
         # mkstemp makes the file 0600; a result file gets the mode any other tool would give it
         os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def write_bytes(path, data) -> Path:
+    """Write ``data`` (bytes or any buffer) to ``path`` atomically, in one write through the
+    temporary file's own descriptor: a point's ten or so result files took 0.3-1.5 ms each
+    more when written by name, in pieces (measured)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            # mkstemp makes the file 0600; a result file gets the mode any other tool would give
+            os.fchmod(fh.fileno(), 0o666 & ~_umask())
+            fh.write(data)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -71,7 +92,7 @@ def _restore_floats(obj: Any) -> Any:
 def write_json(path, data: dict) -> Path:
     """Write ``data`` as indented JSON, atomically (nan/inf become "nan"/"inf")."""
     text = json.dumps(json_safe(data), indent=2, sort_keys=False) + "\n"
-    return _atomic(Path(path), lambda tmp: Path(tmp).write_text(text))
+    return write_bytes(path, text.encode("utf-8"))
 
 
 def read_json(path) -> dict:
@@ -82,11 +103,9 @@ def read_json(path) -> dict:
 def write_npz(path, arrays: dict[str, np.ndarray], compress: bool = True) -> Path:
     """Write an npz atomically (deflated unless ``compress`` is false)."""
     save = np.savez_compressed if compress else np.savez
-
-    def write(tmp):
-        with open(tmp, "wb") as fh:
-            save(fh, **arrays)
-    return _atomic(Path(path), write)
+    buf = io.BytesIO()   # the same archive as through a file, written in one piece
+    save(buf, **arrays)
+    return write_bytes(path, buf.getbuffer())
 
 
 def read_npz(path) -> dict[str, np.ndarray]:
@@ -103,5 +122,4 @@ def write_netcdf(path, dataset) -> Path:
     The file is made in memory and written in one piece: the same bytes, without xarray's file
     manager and its locks (a point's profiles.nc took 14 ms through a path).
     """
-    data = bytes(dataset.to_netcdf(engine="scipy", format="NETCDF3_64BIT"))
-    return _atomic(Path(path), lambda tmp: Path(tmp).write_bytes(data))
+    return write_bytes(path, dataset.to_netcdf(engine="scipy", format="NETCDF3_64BIT"))
