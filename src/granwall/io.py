@@ -5,6 +5,7 @@ never sees half a file and an interrupted write leaves the previous version inta
 """
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import math
@@ -16,20 +17,29 @@ from typing import Any
 import numpy as np
 
 
-def _atomic(path: Path, write) -> Path:
-    path = Path(path)
+@contextlib.contextmanager
+def _replacing(path: Path):
+    """A temporary file beside ``path``, yielded as (descriptor, name): renamed onto ``path``
+    when the block ends, removed when it raises."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
     try:
-        write(tmp)
-        # mkstemp makes the file 0600; a result file gets the mode any other tool would give it
-        os.chmod(tmp, 0o666 & ~_umask())
+        yield fd, tmp
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def _atomic(path: Path, write) -> Path:
+    """Write ``path`` atomically with ``write(name)``, which writes the file of that name."""
+    path = Path(path)
+    with _replacing(path) as (fd, tmp):
+        os.close(fd)
+        write(tmp)
+        # mkstemp makes the file 0600; a result file gets the mode any other tool would give it
+        os.chmod(tmp, 0o666 & ~_umask())
     return path
 
 
@@ -38,18 +48,10 @@ def write_bytes(path, data) -> Path:
     temporary file's own descriptor: a point's ten or so result files took 0.3-1.5 ms each
     more when written by name, in pieces (measured)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
+    with _replacing(path) as (fd, tmp):
         with os.fdopen(fd, "wb") as fh:
-            # mkstemp makes the file 0600; a result file gets the mode any other tool would give
-            os.fchmod(fh.fileno(), 0o666 & ~_umask())
+            os.fchmod(fh.fileno(), 0o666 & ~_umask())   # as _atomic
             fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     return path
 
 

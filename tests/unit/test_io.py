@@ -51,3 +51,18 @@ def test_npz_and_json_written_in_one_piece_are_the_files_numpy_and_json_write(tm
     os.umask(mask)
     assert path.stat().st_mode & 0o777 == 0o666 & ~mask
     assert not list(tmp_path.rglob(".*.tmp"))
+
+
+def test_a_failed_write_leaves_the_previous_file_and_no_temporary(tmp_path):
+    from granwall.io import _atomic, write_bytes
+    path = write_bytes(tmp_path / "r.json", b"old\n")
+    for write in (lambda: write_bytes(path, object()),            # not a buffer: TypeError
+                  lambda: _atomic(path, lambda tmp: 1 / 0)):
+        try:
+            write()
+        except (TypeError, ZeroDivisionError):
+            pass
+        else:
+            raise AssertionError("the write should have failed")
+        assert path.read_bytes() == b"old\n"
+        assert not list(tmp_path.glob(".*.tmp"))
