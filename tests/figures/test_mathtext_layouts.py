@@ -68,3 +68,19 @@ def test_unknown_matplotlib_internals_are_left_alone(monkeypatch):
     monkeypatch.setattr(MathTextParser, "_parse_cached", plain)
     assert style.share_mathtext_layouts() is False
     assert MathTextParser._parse_cached is plain
+
+
+def test_a_change_of_the_mathtext_settings_lays_the_label_out_anew():
+    """The shared cache is keyed on the mathtext.* settings: a label laid out before a change
+    of them (here the default font of math letters) is not reused after it."""
+    import matplotlib as mpl
+    assert style.share_mathtext_layouts()
+    parser = MathTextParser("path")
+    with mpl.rc_context({"mathtext.default": "it"}):
+        italic = parser.parse("$x_{wall}$", dpi=72)
+    with mpl.rc_context({"mathtext.default": "rm"}):
+        roman = parser.parse("$x_{wall}$", dpi=72)
+    with mpl.rc_context({"mathtext.default": "it"}):
+        again = MathTextParser("path").parse("$x_{wall}$", dpi=72)
+    assert [g[0].fname for g in italic.glyphs] != [g[0].fname for g in roman.glyphs]
+    assert again is italic           # same settings, another parser: the shared layout

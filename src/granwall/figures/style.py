@@ -109,11 +109,13 @@ def share_mathtext_layouts(size: int = MATHTEXT_LAYOUTS) -> bool:
     labels of which 393 differ, and parsing was about a quarter of the drawing time (measured,
     matplotlib 3.11). The layout depends on the parser only through its output type, so this
     keys one shared cache on that and on the label, dpi, font, antialiasing and hinting that
-    matplotlib's own cache uses: the images are the same bytes. Where matplotlib's private
+    matplotlib's own cache uses, and on the ``mathtext.*`` settings, which a renderer made after
+    a change of them would read anew: the images are the same bytes. Where matplotlib's private
     ``MathTextParser._parse_cached`` is not the cached function it was, nothing is changed.
     """
     import functools
 
+    import matplotlib
     from matplotlib.mathtext import MathTextParser
 
     current = getattr(MathTextParser, "_parse_cached", None)
@@ -124,13 +126,17 @@ def share_mathtext_layouts(size: int = MATHTEXT_LAYOUTS) -> bool:
         return False
     parsers: dict = {}
 
+    rc = matplotlib.rcParams
+    names = tuple(sorted(k for k in rc if k.startswith("mathtext.")))
+
     @functools.lru_cache(size)
-    def shared(output_type, s, dpi, prop, antialiased, load_glyph_flags):
+    def shared(output_type, settings, s, dpi, prop, antialiased, load_glyph_flags):
         return layout(parsers[output_type], s, dpi, prop, antialiased, load_glyph_flags)
 
     def parse_cached(self, s, dpi, prop, antialiased, load_glyph_flags):
         parsers.setdefault(self._output_type, self)
-        return shared(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+        settings = tuple(str(rc[k]) for k in names)
+        return shared(self._output_type, settings, s, dpi, prop, antialiased, load_glyph_flags)
 
     parse_cached.granwall_shared = True
     parse_cached.cache_info = shared.cache_info
