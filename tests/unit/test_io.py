@@ -25,17 +25,12 @@ def test_netcdf_bytes_equal_xarrays_own_write(tmp_path):
     assert not list(tmp_path.glob(".*.tmp"))
 
 
-def test_npz_and_json_written_in_one_piece_are_the_files_numpy_and_json_write(tmp_path,
-                                                                               monkeypatch):
+def test_npz_and_json_written_in_one_piece_are_the_files_numpy_and_json_write(tmp_path):
     """write_npz builds the archive in memory: the same bytes as np.savez through a file, for
     a checkpoint's kinds of arrays; write_json the same text as json.dumps, with the mode any
     other tool would give the file."""
     import json
     import os
-    import zipfile
-
-    # a zip member carries the time it was written (2 s resolution): the same for both here
-    monkeypatch.setattr(zipfile.time, "time", lambda: 1_700_000_000.0)
 
     from granwall.io import read_json, write_json, write_npz
     rng = np.random.default_rng(3)
