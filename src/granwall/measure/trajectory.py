@@ -37,12 +37,12 @@ config). Without a folder the frames are kept in memory and written by :meth:`wr
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 from typing import Optional
 
 import numpy as np
 
+from ..io import _atomic, write_bytes
 from .base import Observer
 
 TRAJECTORY_FILE = "trajectory.gsd"
@@ -109,11 +109,12 @@ def keep_frames(path, n_frames: int) -> None:
         if len(f) <= n_frames:
             return
         frames = [f[k] for k in range(n_frames)]
-    tmp = path.with_name(path.name + ".tmp")
-    with gsd.hoomd.open(str(tmp), "w") as f:
-        for fr in frames:
-            f.append(fr)
-    os.replace(tmp, path)
+
+    def write(tmp):
+        with gsd.hoomd.open(str(tmp), "w") as f:
+            for fr in frames:
+                f.append(fr)
+    _atomic(path, write)
 
 
 class TrajectoryWriter(Observer):
@@ -242,7 +243,4 @@ def gsd_to_extxyz(gsd_path, xyz_path=None) -> Path:
                 vals = " ".join(f"{v:.9g}" for v in (*pos[i], *fr.particles.velocity[i],
                                                      *omega[i]))
                 lines.append(f"{names[i]} {vals} {fr.particles.diameter[i] / 2:.9g}")
-    tmp = xyz_path.with_name(xyz_path.name + ".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, xyz_path)
-    return xyz_path
+    return write_bytes(xyz_path, ("\n".join(lines) + "\n").encode("utf-8"))
