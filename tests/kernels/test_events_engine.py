@@ -190,11 +190,13 @@ def test_protocol_runs_the_event_engine():
         assert math.isfinite(summary[key]) and summary[key + "_err"] >= 0
 
 
-@pytest.mark.parametrize("where", ["build", "loop"])
-def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where):
+@pytest.mark.parametrize("where,budget", [("build", "impacts"), ("loop", "impacts"),
+                                          ("loop", "events")])
+def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where, budget):
     """Lists and cells that start too small fill (when the lists are built, or later inside the
     event loop); the engine grows them and resumes, and the run equals one with ample room bit
-    for bit."""
+    for bit, whether the advance is bounded by impacts or by events (the events before the
+    resume count against ``max_iterations``)."""
     import granwall.engines.event as event_engine
 
     cfg = _cfg("flow.gravity=0.5")
@@ -207,13 +209,16 @@ def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where):
         m = ample_state.n + ample_state.n_hemispheres
         list_room = int(ample._io[:m, ep.O_NBN].max()) + 2
         cell_room = int(ample._ccount.max())
-    want = ample.advance(400)
+    run = (lambda e: e.advance(400)) if budget == "impacts" else \
+        (lambda e: e.advance(max_iterations=20_000))
+    want = run(ample)
     monkeypatch.setattr(event_engine, "LIST_ROOM", list_room)
     monkeypatch.setattr(event_engine, "CELL_ROOM", cell_room)
     tight_state = initial_state(cfg)
     tight = EventDriven(cfg, tight_state)
-    got = tight.advance(400)
+    got = run(tight)
     assert tight.grown[where] > 0, tight.grown
+    assert tight.last["events"] == ample.last["events"]
     assert np.array_equal(got, want)
     for k, v in ample_state.snapshot().items():
         assert np.array_equal(v, tight_state.snapshot()[k]), k

@@ -216,7 +216,11 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
         if not build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
             stats[S_STATUS] = STATUS_BUILD_FULL
             return STATUS_BUILD_FULL  # nothing has moved: grow the arrays and call again
-    # else: carry on after a STATUS_LIST_FULL stop, with the calendar and lazy state as left
+    else:
+        # carry on after a STATUS_LIST_FULL stop, with the calendar and lazy state as left; the
+        # events of the stopped loop count against the budget, so that the call ends where one
+        # with larger arrays would have
+        maxev -= int(stats[S_EVENTS])
     events = 0
     t_window = T
     base = -1.0
