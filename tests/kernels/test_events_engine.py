@@ -190,6 +190,25 @@ def test_protocol_runs_the_event_engine():
         assert math.isfinite(summary[key]) and summary[key + "_err"] >= 0
 
 
+def test_work_arrays_start_on_a_cache_line():
+    """Every record array of the engine starts on a 64-byte boundary, before and after the
+    lists grow, so that a 64-byte body or calendar record is one cache line (numpy itself only
+    aligns to 16 bytes); the hemispheres' records are padded to 32 bytes."""
+    from granwall.engines.event import ALIGN, _zeros
+
+    for shape, dtype in [((3,), np.float64), ((1000, 8), np.float64), ((4100, 48), np.int32),
+                         ((7, 3), np.int32)]:
+        a = _zeros(shape, dtype)
+        assert a.ctypes.data % ALIGN == 0 and a.shape == shape and a.dtype == dtype
+        assert a.flags.c_contiguous and not a.any()
+    eng = EventDriven(_cfg(), initial_state(_cfg()))
+    names = ["_body", "_hpos", "_fo", "_io", "_nb", "_cells", "_tree"]
+    assert all(getattr(eng, k).ctypes.data % ALIGN == 0 for k in names)
+    assert eng._hpos.strides[0] == 32
+    eng._grow_lists()
+    assert eng._nb.ctypes.data % ALIGN == 0 and eng._cells.ctypes.data % ALIGN == 0
+
+
 @pytest.mark.parametrize("where,budget", [("build", "impacts"), ("loop", "impacts"),
                                           ("loop", "events")])
 def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where, budget):

@@ -51,6 +51,9 @@ CELL_ROOM = 16
 PREFETCH_FROM = 4096
 #: periodic axes (x, z) of at most this many cells get one cell (event_params)
 MERGE_UP_TO = 3
+#: every work array starts on a boundary of this many bytes (a cache line): a sphere's body
+#: record and its calendar records are then one line each
+ALIGN = 64
 
 
 def shell_width(Lx: float, Lz: float) -> float:
@@ -60,13 +63,18 @@ def shell_width(Lx: float, Lz: float) -> float:
 
 
 def _zeros(shape, dtype=np.float64) -> np.ndarray:
-    """np.zeros, on transparent huge pages where the kernel offers them (madvise mode): the
-    engine reads its arrays at random, and 4 KiB pages then cost a TLB miss almost every read
-    once the arrays outgrow the caches."""
+    """np.zeros starting on a cache line (ALIGN), on transparent huge pages where the kernel
+    offers them (madvise mode) and the array fills one: the engine reads its arrays at random,
+    and 4 KiB pages then cost a TLB miss almost every read once the arrays outgrow the caches.
+
+    numpy only aligns to 16 bytes (malloc), which put the 64-byte records of the smaller cells
+    across two cache lines each (the body records at N = 4,000 started 16 bytes into a line)."""
     shape = tuple(int(n) for n in np.atleast_1d(shape))
     size = int(np.prod(shape)) * np.dtype(dtype).itemsize
     if size < 2**21 or not hasattr(mmap, "MADV_HUGEPAGE"):
-        return np.zeros(shape, dtype=dtype)
+        raw = np.zeros(size + ALIGN, dtype=np.uint8)
+        skip = -raw.ctypes.data % ALIGN
+        return raw[skip:skip + size].view(dtype).reshape(shape)
     # private anonymous memory (zero-filled); shared memory would not get huge pages
     buf = mmap.mmap(-1, size, flags=mmap.MAP_PRIVATE | mmap.MAP_ANONYMOUS)
     try:
@@ -154,7 +162,8 @@ class EventDriven(EngineBase):
         self._body = _zeros((max(n, 1), 8))
         self._pos = self._body[:, 0:4]
         self._vel = self._body[:, 4:7]
-        self._hpos = np.zeros((max(nh, 1), 3))
+        # (x, z, own time) padded to 32 bytes, so that a record never straddles two lines
+        self._hpos = _zeros((max(nh, 1), 4))
         self._fo = _zeros((self.P, ep.N_FO))
         self._io = _zeros((self.P, ep.N_IO), dtype=np.int32)
         nx, ny, nz = (int(v) for v in self.IP[[ep.I_NX, ep.I_NY, ep.I_NZ]])
