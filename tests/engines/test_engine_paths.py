@@ -9,15 +9,24 @@ from granwall.engines.event import EventDriven
 from granwall.state import initial_state
 
 
-def _run(cfg, prefetch_from, events, merge_up_to=event_engine.MERGE_UP_TO):
+def _run(cfg, prefetch_from, events, merge_up_to=event_engine.MERGE_UP_TO, listed_from=None):
+    """Run with the prefetching thresholds at prefetch_from (the listed neighbours' at
+    listed_from, default the same)."""
+    listed_from = prefetch_from if listed_from is None else listed_from
     s = initial_state(cfg)
-    old = event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO
-    event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO = prefetch_from, merge_up_to
+    names = ("PREFETCH_FROM", "PREFETCH_LISTED_FROM", "MERGE_UP_TO")
+    old = [getattr(event_engine, k) for k in names]
+    for k, v in zip(names, (prefetch_from, listed_from, merge_up_to)):
+        setattr(event_engine, k, v)
     try:
         eng = EventDriven(cfg, s)
     finally:
-        event_engine.PREFETCH_FROM, event_engine.MERGE_UP_TO = old
-    assert eng.IP[event_engine.ep.I_PREFETCH] == int(eng.P >= prefetch_from)
+        for k, v in zip(names, old):
+            setattr(event_engine, k, v)
+    ep = event_engine.ep
+    want = (ep.PF_EVENT | ep.PF_CELLS if eng.P >= prefetch_from else 0) | \
+        (ep.PF_LISTED | ep.PF_DIRECT if eng.P >= listed_from else 0)
+    assert eng.IP[ep.I_PREFETCH] == want
     for _ in range(3):
         eng.advance(max_iterations=events)
     return s, eng
@@ -28,12 +37,17 @@ def _run(cfg, prefetch_from, events, merge_up_to=event_engine.MERGE_UP_TO):
     ["wall.mu=\"inf\"", "flow.gravity=0.01", "flow.shear=0.2", "cell.Lx=12", "cell.Lz=12"],
 ])
 def test_prefetching_path_equals_the_plain_one(overrides):
+    """No prefetch and marks; every prefetch and the direct comparison; the event's and the
+    cells' prefetches with marks (the N = 4,000 path)."""
     cfg = config.load(overrides=['run.engine="event"'] + overrides)
     plain, e0 = _run(cfg, 2**40, 20_000)
     fast, e1 = _run(cfg, 1, 20_000)
+    middle, e2 = _run(cfg, 1, 20_000, listed_from=2**40)
+    assert e1.IP[event_engine.ep.I_PREFETCH] == event_engine.ep.PF_ALL
     assert e1.last["crossings"] > 0 and e1.last["collisions"] > 0
     for name in ("pos", "vel", "spin", "hpos", "hvel", "counters", "clock"):
         assert np.array_equal(getattr(plain, name), getattr(fast, name)), name
+        assert np.array_equal(getattr(plain, name), getattr(middle, name)), name
 
 
 @pytest.mark.parametrize("overrides", [

@@ -254,10 +254,11 @@ def test_lists_kept_through_exits_equal_the_shell_overlaps(extra, prefetch, monk
     prefetching path of large cells)."""
     from granwall.engines import event as event_engine
     monkeypatch.setattr(event_engine, "PREFETCH_FROM", 1 if prefetch else 2**40)
+    monkeypatch.setattr(event_engine, "PREFETCH_LISTED_FROM", 1 if prefetch else 2**40)
     cfg = _cfg(*extra)
     s = initial_state(cfg)
     eng = EventDriven(cfg, s)
-    assert eng.IP[ep.I_PREFETCH] == prefetch
+    assert eng.IP[ep.I_PREFETCH] == (ep.PF_ALL if prefetch else 0)
     eng.advance(4 * s.n)  # the loop's lists stay as they were at its last event
     assert eng.last["crossings"] > 10 * (s.n + s.n_hemispheres)
     m = s.n + s.n_hemispheres

@@ -47,13 +47,27 @@ LIST_ROOM = 48
 CELL_ROOM = 16
 #: software prefetch of the scattered reads (kernels.prefetch) from this many objects (the
 #: calendar's leaves, a power of two) up: below, every array sits in the L2 cache and the
-#: prefetches only cost (11 % of a collision at N = 118); same results either way
+#: prefetches only cost (11 % of a collision at N = 118); same results either way. From
+#: PREFETCH_FROM, an event's own records and a new list's cells (ep.PF_EVENT, ep.PF_CELLS);
+#: from PREFETCH_LISTED_FROM, also every listed neighbour's record before a prediction and the
+#: direct comparison of new lists (ep.PF_LISTED, ep.PF_DIRECT), which cost 5.5 % of a
+#: collision at N = 4,000 (4,096 leaves) and save 2 % at 8,000, 9 % at 16,000 and 26 % at
+#: 32,000 (in-process A/B, benchmarks/bench_event.py's cells)
 PREFETCH_FROM = 4096
+PREFETCH_LISTED_FROM = 8192
 #: periodic axes (x, z) of at most this many cells get one cell (event_params)
 MERGE_UP_TO = 3
 #: every work array starts on a boundary of this many bytes (a cache line): a sphere's body
 #: record and its calendar records are then one line each
 ALIGN = 64
+
+
+def prefetch_mask(leaves: int) -> int:
+    """IP[I_PREFETCH] for a calendar of this many leaves (PREFETCH_FROM, PREFETCH_LISTED_FROM)."""
+    mask = ep.PF_EVENT | ep.PF_CELLS if leaves >= PREFETCH_FROM else 0
+    if leaves >= PREFETCH_LISTED_FROM:
+        mask |= ep.PF_LISTED | ep.PF_DIRECT
+    return mask
 
 
 def shell_width(Lx: float, Lz: float) -> float:
@@ -152,7 +166,7 @@ class EventDriven(EngineBase):
         m = n + nh
         self.P = tree_size(m)
         self.IP[ep.I_PTREE] = self.P
-        self.IP[ep.I_PREFETCH] = int(self.P >= PREFETCH_FROM)
+        self.IP[ep.I_PREFETCH] = prefetch_mask(self.P)
         self.IP[ep.I_WINDOW] = max(1000, WINDOW_PER_OBJECT * m)
         if debug_every is None:
             debug_every = int(getattr(cfg.run, "debug_overlap", 0) or 0)

@@ -26,7 +26,7 @@ from .event_predict import (
     EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_COLLAPSE, F_LX,
     F_LY, F_LZ, F_OVERLAP_TOL, F_TC, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
     I_PREFETCH, I_PTREE, I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_NBN, O_TLAST, O_XT,
-    S_COLLISIONS, S_CROSSINGS,
+    PF_EVENT, S_COLLISIONS, S_CROSSINGS,
     S_EVENTS, S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_BUILD_FULL,
     STATUS_COLLAPSE, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK,
     STATUS_OVERLAP, _move, _move_hemi, _move_sphere, _stale, build, exit_shell, max_overlap,
@@ -241,7 +241,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
             # a collision or a stale event: the partner's records and both lists in flight
             # during the stale check (a stale event wastes them)
             p = io[o, O_EVP]
-            if p >= 0 and IP[I_PREFETCH] != 0:
+            if p >= 0 and (IP[I_PREFETCH] & PF_EVENT) != 0:
                 prefetch(nb, o)
                 prefetch(nb, p)
                 prefetch(fo, p)
@@ -274,7 +274,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                 if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
-                if IP[I_PREFETCH] != 0:
+                if (IP[I_PREFETCH] & PF_EVENT) != 0:
                     # the root now is most often the next event's object (p's new event is
                     # rarely the earliest of all): its records in flight while p is predicted
                     r = int(tree[1, 1])

@@ -46,6 +46,14 @@ N_FP = N_MATERIAL + 11
 (I_N, I_NH, I_NX, I_NY, I_NZ, I_CAP, I_PTREE, I_DEBUG, I_TARGET, I_MAXEV, I_WINDOW,
  I_CELL_CAP, I_RESUME, I_PREFETCH, I_EPOCH) = range(15)
 N_IP = 15
+# bits of IP[I_PREFETCH], what the engine prefetches (kernels.prefetch) and how a new list is
+# compared with the old one; none changes a value, so every mask gives the same trajectory.
+# PF_EVENT: an event's partner, lists and calendar paths, and the next root's records;
+# PF_CELLS: the cells of a new list's block; PF_LISTED: the records of the neighbours a
+# prediction scans; PF_DIRECT: compare a new list with the old one directly (and prefetch the
+# rows of the neighbours that join and leave) instead of through marks
+PF_EVENT, PF_LISTED, PF_CELLS, PF_DIRECT = 1, 2, 4, 8
+PF_ALL = PF_EVENT | PF_LISTED | PF_CELLS | PF_DIRECT
 # fields of the per-object float record fo[o] (64 bytes): collision time, exit time, key, time
 # of the last collision (TC model), shell centre (field 7 is free)
 O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(7)
@@ -147,8 +155,9 @@ def _exit_time(sx, sy, sz, vx, vy, vz, R, hg):
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
 def prefetch_listed(o, n, pos, hpos, nb, N, IP):
-    """Put the records of o's first n listed neighbours in flight (if IP[I_PREFETCH])."""
-    if IP[I_PREFETCH] == 0:
+    """Put the records of o's first n listed neighbours in flight (if IP[I_PREFETCH] has
+    PF_LISTED)."""
+    if (IP[I_PREFETCH] & PF_LISTED) == 0:
         return
     for m in range(n):
         j = nb[o, m]
@@ -392,7 +401,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     of it here).
 
     The new list (gathered in the scratch row nb[P]) is compared with the old one (directly
-    where the engine prefetches, IP[I_PREFETCH], through marks otherwise): only the neighbours
+    where IP[I_PREFETCH] has PF_DIRECT, through marks otherwise): only the neighbours
     that left need o taken out of their lists, only those that joined need it added, and the
     newcomers are put first in o's list, for :func:`predict_newcomers`. (Balls of radius
     1 + delta = 1.8 sigma whose centres are delta/2 apart share 83 % of their volume, so an
@@ -424,8 +433,9 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     ax = 3 if nx >= 3 else nx
     az = 3 if nz >= 3 else nz
     y0, y1 = max(iy - 1, 0), min(iy + 2, ny)
-    pf = IP[I_PREFETCH] != 0
-    for a in range(ax if pf else 0):  # the block's cells (first four members), counts in flight
+    pf = (IP[I_PREFETCH] & PF_DIRECT) != 0
+    block = (IP[I_PREFETCH] & PF_CELLS) != 0
+    for a in range(ax if block else 0):  # the block's cells (first four members), counts in flight
         jx = _column(ix, a, nx)
         for jy in range(y0, y1):
             for b in range(az):
