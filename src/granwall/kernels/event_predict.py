@@ -60,11 +60,13 @@ O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(7)
 # the own time's column in pos (spheres) and hpos (hemispheres)
 P_T, H_T = 3, 2
 N_FO = 8
-# fields of the per-object int32 record io[o] (padded to 64 bytes): event kind, partner,
-# partner's counter, collision counter, cell (its three indices, and the slot in it), number of
-# neighbours, and a mark with which small cells compare a new list with the old one
-O_EVK, O_EVP, O_EVC, O_CNT, O_CX, O_CY, O_CZ, O_SLOT, O_NBN, O_MARK = range(10)
-N_IO = 16
+# fields of the per-object int32 record io[o] (32 bytes, half a cache line): event kind,
+# partner, partner's counter, collision counter, cell (its flat index, -1 before the first
+# shell, and the slot in it), number of neighbours, and a mark with which small cells compare a
+# new list with the old one. (The cell's three indices and a 64-byte record put the calendar's
+# records of N = 4,000 at 512 KiB, half the L2 cache of a core.)
+O_EVK, O_EVP, O_EVC, O_CNT, O_CELL, O_SLOT, O_NBN, O_MARK = range(8)
+N_IO = 8
 # rows of the neighbour array after the P lists: the candidates of a new list, two rows of
 # flags and the new list in its order (_new_shell)
 NB_SCRATCH = 4
@@ -301,7 +303,8 @@ def _cell_of(x, y, z, FP, IP):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _cell_index(io, o, IP):
-    return (io[o, O_CX] * IP[I_NY] + io[o, O_CY]) * IP[I_NZ] + io[o, O_CZ]
+    """The flat index (ix * ny + iy) * nz + iz of o's cell (-1 before its first shell)."""
+    return io[o, O_CELL]
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -444,7 +447,8 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                 prefetch(cells, c)
                 prefetch2(cells, c, 2)
     n_old = io[o, O_NBN]
-    moving = io[o, O_CX] < 0 or c_new != _cell_index(io, o, IP)
+    c_old = io[o, O_CELL]
+    moving = c_old < 0 or c_new != c_old
     if moving and ccount[c_new] >= IP[I_CELL_CAP]:
         return -1
     reach = 1.0 + FP[F_SHELL] + _SHELL_SLACK
@@ -497,7 +501,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     for m in range(n_old):
         if nb[P + 2, m] == 0:
             _drop(nb, io, nb[o, m], o)
-    if io[o, O_CX] >= 0 and moving:
+    if c_old >= 0 and moving:
         _leave_cell(o, io, cells, ccount, IP)
     for m in range(n_o):
         nb[o, m] = nb[P + 3, m]
@@ -511,7 +515,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     if moving:
         s = ccount[c_new]
         ccount[c_new] = s + 1
-        io[o, O_CX], io[o, O_CY], io[o, O_CZ], io[o, O_SLOT] = ix, iy, iz, s
+        io[o, O_CELL], io[o, O_SLOT] = c_new, s
     else:
         s = io[o, O_SLOT]
     cells[c_new, s, 0], cells[c_new, s, 1], cells[c_new, s, 2] = x, y, z
@@ -547,7 +551,7 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
         io[o, O_EVP] = -1
         io[o, O_CNT] = 0
         io[o, O_NBN] = 0
-        io[o, O_CX] = -1
+        io[o, O_CELL] = -1
         io[o, O_MARK] = -1
     ok = True
     IP[I_EPOCH] = 0
