@@ -10,4 +10,8 @@ try:
 except PackageNotFoundError:  # running from a source tree
     __version__ = "0.0.0+unknown"
 
+from .kernel_cache import KERNELS, drop_stale_caches
+
+drop_stale_caches(KERNELS)  # before any kernel is loaded from numba's cache
+
 __all__ = ["__version__", "config", "state", "protocol", "theory"]

@@ -2,8 +2,7 @@
 is the one they were compiled from."""
 from pathlib import Path
 
-import granwall.kernels as kernels
-from granwall.kernels import SOURCES_STAMP, drop_stale_caches, sources_hash
+from granwall.kernel_cache import KERNELS, SOURCES_STAMP, drop_stale_caches, sources_hash
 
 
 def _cached(folder: Path, name: str) -> Path:
@@ -41,7 +40,8 @@ def test_a_new_kernel_module_counts_and_a_missing_cache_folder_is_made(tmp_path)
 
 
 def test_the_package_stamp_matches_its_sources():
-    folder = Path(kernels.__file__).resolve().parent
+    folder = KERNELS
+    assert (folder / "event_loop.py").is_file()
     stamp = folder / "__pycache__" / SOURCES_STAMP
     if stamp.exists():  # absent only where the folder is read-only
         assert stamp.read_text().strip() == sources_hash(folder)
