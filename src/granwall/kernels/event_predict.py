@@ -436,7 +436,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     ax = 3 if nx >= 3 else nx
     az = 3 if nz >= 3 else nz
     y0, y1 = max(iy - 1, 0), min(iy + 2, ny)
-    pf = (IP[I_PREFETCH] & PF_DIRECT) != 0
+    direct = (IP[I_PREFETCH] & PF_DIRECT) != 0
     block = (IP[I_PREFETCH] & PF_CELLS) != 0
     for a in range(ax if block else 0):  # the block's cells (first four members), counts in flight
         jx = _column(ix, a, nx)
@@ -474,7 +474,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
                         return -1
     # pass 2: which candidates were listed before (nb[P + 1]) and which old neighbours stay
     # (nb[P + 2])
-    if pf:
+    if direct:
         _compare_directly(o, n_o, n_old, io, nb, P)
     else:
         _compare_by_marks(o, n_o, n_old, io, nb, P, IP)
@@ -493,7 +493,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
     if short:
         return -1
     # commit: leave the neighbours that left and the old cell, join the newcomers
-    if pf:
+    if direct:
         for m in range(n_old):
             if nb[P + 2, m] == 0:
                 prefetch(io, nb[o, m])
