@@ -289,7 +289,7 @@ def test_lists_kept_through_exits_equal_the_shell_overlaps(extra, prefetch, monk
         for k in range(eng._ccount[c]):
             o = int(eng._cells[c, k, 3])
             assert np.array_equal(eng._cells[c, k, :3], r0[o])
-            assert ep._cell_index(io, o, eng.IP) == c and io[o, ep.O_SLOT] == k
+            assert io[o, ep.O_CELL] == c and io[o, ep.O_SLOT] == k
 
 
 def _squeezed_sphere(tc):

@@ -302,15 +302,8 @@ def _cell_of(x, y, z, FP, IP):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _cell_index(io, o, IP):
-    """The flat index (ix * ny + iy) * nz + iz of o's cell (-1 before its first shell)."""
-    return io[o, O_CELL]
-
-
-@njit(cache=True, _nrt=False, error_model="numpy")
-def _leave_cell(o, io, cells, ccount, IP):
-    """Take o out of its cell: the cell's last entry moves into o's slot."""
-    c = _cell_index(io, o, IP)
+def _leave_cell(o, c, io, cells, ccount):
+    """Take o out of its cell c: the cell's last entry moves into o's slot."""
     s = io[o, O_SLOT]
     last = ccount[c] - 1
     for a in range(4):
@@ -502,7 +495,7 @@ def _new_shell(o, T, pos, hpos, fo, io, nb, cells, ccount, FP, IP):
         if nb[P + 2, m] == 0:
             _drop(nb, io, nb[o, m], o)
     if c_old >= 0 and moving:
-        _leave_cell(o, io, cells, ccount, IP)
+        _leave_cell(o, c_old, io, cells, ccount)
     for m in range(n_o):
         nb[o, m] = nb[P + 3, m]
     for m in range(front):
