@@ -2,26 +2,44 @@
 import numpy as np
 import pytest
 
-from granwall.kernels.calendar import tree_init, tree_root, tree_size, tree_update
+from granwall.kernels.calendar import (GROUP, tree_init, tree_root, tree_rows, tree_size,
+                                       tree_update)
 
 
-def _consistent(tree, P):
-    """Every internal node holds the winner of its two children (the left one on ties)."""
-    for k in range(1, P):
+def _consistent(tree, P, keys):
+    """Every group's node holds the smallest key of its GROUP leaves and the lowest such leaf,
+    and every internal node the winner of its two children (the left one on ties)."""
+    G = P // GROUP
+    leaves = tree[2 * G:2 * G + P // 2].reshape(-1)
+    assert np.array_equal(leaves, keys[:P, 0])
+    for g in range(G):
+        block = leaves[GROUP * g:GROUP * (g + 1)]
+        best = block.min()
+        assert tree[G + g, 0] == best
+        assert tree[G + g, 1] == GROUP * g + int(np.flatnonzero(block == best)[0]), g
+    for k in range(1, G):
         a, b = tree[2 * k], tree[2 * k + 1]
         want = a if a[0] <= b[0] else b
         assert tree[k, 0] == want[0] and tree[k, 1] == want[1], k
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 7, 64, 1000])
+def test_size_and_layout():
+    assert [tree_size(n) for n in (0, 1, 16, 17, 1000)] == [16, 16, 16, 32, 1024]
+    for P in (16, 1024, 2**20):
+        # the leaves start on a cache line (the array itself does, see engines.event._zeros)
+        assert (2 * (P // GROUP) * 16) % 64 == 0
+        assert tree_rows(P) == 2 * (P // GROUP) + P // 2
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 9, 17, 64, 1000])
 def test_root_is_the_smallest_key_with_the_smallest_index(n):
     rng = np.random.default_rng(n)
     P = tree_size(n)
     keys = np.full((P, 1), np.inf)
     keys[:n, 0] = rng.random(n).round(1)  # coarse keys: many ties
-    tree = np.zeros((2 * P, 2))
+    tree = np.zeros((tree_rows(P), 2))
     tree_init(keys, 0, tree, P)
-    _consistent(tree, P)
+    _consistent(tree, P, keys)
     for step in range(3000):
         o = int(rng.integers(n))
         key = round(float(rng.random()), 1) if step % 5 else -1.0  # some walks to the root
@@ -33,4 +51,4 @@ def test_root_is_the_smallest_key_with_the_smallest_index(n):
         best = keys[:n, 0].min()
         assert t == best
         assert root == int(np.flatnonzero(keys[:n, 0] == best)[0])
-    _consistent(tree, P)
+    _consistent(tree, P, keys)

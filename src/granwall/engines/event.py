@@ -26,7 +26,7 @@ import numpy as np
 
 from ..config import RunConfig
 from ..kernels import event_predict as ep
-from ..kernels.calendar import tree_size
+from ..kernels.calendar import tree_rows, tree_size
 from ..kernels.event_loop import run_events
 from ..kernels.layout import N_IMPACT_COLS, N_MATERIAL
 from ..state import State
@@ -186,7 +186,7 @@ class EventDriven(EngineBase):
         self._alloc_cells(max(CELL_ROOM, 2 * (m // self._ncell) + 8))
         # one list per object, then scratch rows where a new list is gathered and compared
         self._nb = _zeros((self.P + ep.NB_SCRATCH, int(self.IP[ep.I_CAP])), dtype=np.int32)
-        self._tree = _zeros((2 * self.P, 2))  # (key, id) per node
+        self._tree = _zeros((tree_rows(self.P), 2))  # (key, id) per node, then the keys
         self._jbuf = np.zeros(3)
         self._stats = np.zeros(ep.N_STATS)
         #: statistics of the last advance: events, collisions, crossings, stale, tc_collisions...
