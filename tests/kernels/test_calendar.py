@@ -2,33 +2,39 @@
 import numpy as np
 import pytest
 
-from granwall.kernels.calendar import (GROUP, tree_init, tree_root, tree_rows, tree_size,
-                                       tree_update)
+from granwall.kernels.calendar import (GROUP, tree_fanout_leaves, tree_init, tree_root,
+                                       tree_rows, tree_size, tree_update)
 
 
 def _consistent(tree, P, keys):
     """Every group's node holds the smallest key of its GROUP leaves and the lowest such leaf,
-    and every internal node the winner of its two children (the left one on ties)."""
-    G = P // GROUP
-    leaves = tree[2 * G:2 * G + P // 2].reshape(-1)
+    and every node above the winner of its four children (the leftmost one on ties)."""
+    G, G4 = P // GROUP, tree_fanout_leaves(P)
+    assert tree[0, 0] == G4
+    leaves = tree[2 * G4:2 * G4 + P // 2].reshape(-1)
     assert np.array_equal(leaves, keys[:P, 0])
     for g in range(G):
         block = leaves[GROUP * g:GROUP * (g + 1)]
         best = block.min()
-        assert tree[G + g, 0] == best
-        assert tree[G + g, 1] == GROUP * g + int(np.flatnonzero(block == best)[0]), g
-    for k in range(1, G):
-        a, b = tree[2 * k], tree[2 * k + 1]
-        want = a if a[0] <= b[0] else b
-        assert tree[k, 0] == want[0] and tree[k, 1] == want[1], k
+        assert tree[G4 + g, 0] == best
+        assert tree[G4 + g, 1] == GROUP * g + int(np.flatnonzero(block == best)[0]), g
+    assert np.all(tree[G4 + G:2 * G4, 0] == np.inf)  # padding groups never win
+    lo = G4
+    while lo > 1:
+        for k in range(max(lo // 4, 1), lo // 2 if lo > 4 else 2):
+            kids = tree[4 * k:4 * k + 4]
+            want = kids[int(np.argmin(kids[:, 0]))]  # argmin: the first of equal minima
+            assert tree[k, 0] == want[0] and tree[k, 1] == want[1], k
+        lo = lo // 4 if lo > 4 else 1
 
 
 def test_size_and_layout():
     assert [tree_size(n) for n in (0, 1, 16, 17, 1000)] == [16, 16, 16, 32, 1024]
+    assert [tree_fanout_leaves(P) for P in (16, 32, 64, 256, 2**20)] == [4, 4, 16, 64, 4**9]
     for P in (16, 1024, 2**20):
         # the leaves start on a cache line (the array itself does, see engines.event._zeros)
-        assert (2 * (P // GROUP) * 16) % 64 == 0
-        assert tree_rows(P) == 2 * (P // GROUP) + P // 2
+        assert (2 * tree_fanout_leaves(P) * 16) % 64 == 0
+        assert tree_rows(P) == 2 * tree_fanout_leaves(P) + P // 2
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 7, 9, 17, 64, 1000])

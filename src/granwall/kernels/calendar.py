@@ -1,24 +1,32 @@
 """The event calendar: a tournament tree over particles.
 
-Each particle owns one leaf whose key is the time of its own next event; every internal node holds
-the leaf with the smallest key below it, so the root is the next event of the whole cell. The
-leaves come in groups of GROUP = 8, whose keys fill one cache line: an update plays its group's
-8 keys out again (a knock-out of three rounds, branch-free) and then walks the binary tree over
-the groups' winners to the root (log2 of the number of groups), cut short as soon as a node is
-unchanged. Each node stores its winner's key beside its id (``tree[k] = (key, id)``), so a walk
-reads one cache line per level: reading the keys from the particles' records instead cost a cache
-miss per level and made a collision 3.4x dearer at N = 256,000 than at 4,000. The groups replace
-the three lowest levels of a binary tree (12 bytes per leaf instead of 32), with the same root at
-every step: in-process A/B medians 1.045x and 1.036x in the report's default and tall cells,
-1.035x at N = 4,000, 1.004x at 262,144 (best slices 1.056x) and 1.021x at 10^6.
+Each particle owns one leaf whose key is the time of its own next event; every node holds the
+leaf with the smallest key below it, so the root is the next event of the whole cell. The leaves
+come in groups of GROUP = 8, whose keys fill one cache line, and the tree above the groups'
+winners has four children to a node, the four in one cache line (``tree_fanout_leaves``). An
+update plays its group's 8 keys out again (a branch-free knock-out of three rounds), then at
+each level the path's node against its three siblings (two rounds), up to the root (log4 of the
+number of groups), cut short as soon as a node is unchanged. Each node stores its winner's key
+beside its id (``tree[k] = (key, id)``): reading the keys from the particles' records instead
+cost a cache miss per level and made a collision 3.4x dearer at N = 256,000 than at 4,000. On
+equal keys the left one wins everywhere, so the root is the smallest index among the smallest
+keys, as in a binary tree: the same root at every step, the same trajectories.
+
+Against the binary tree of (key, id) nodes, 32 bytes per leaf, whose every level was a line of
+its own (in-process A/B, alternated advances, medians): the groups alone 1.045x and 1.036x in the
+report's default and tall cells, 1.035x at N = 4,000, 1.004x at 262,144 and 1.021x at 10^6; the
+four-way nodes on top of them 1.029x, 1.067x, 1.052x, 0.984x and 1.063x (1.026x at 32,768).
 Stale events are not removed: each carries the collision counter of its partner and is checked
 when it reaches the root (lazy invalidation).
 
 A bucket calendar (Paul, J. Comput. Phys. 221, 615 (2007), as in Smallenburg's EDMD) was tried
 in place of the tree at large N, exact as well (one stamped entry per object, lazy deletion):
 0.83-0.92x of the tree at N = 262,144 and 0.88x at 32,768 over four settings of its bucket
-width and ring, its inserts missing the caches as much as the tree's walks do.
+width and ring. At N = 262,144 with a window of half the keys' mean lead, an event scanned
+5.6 entries of the current bucket, met 1.3 stale entries and filed 2.3 entries in the overflow
+list; a window of two mean leads with rows of 8 entries made rows spill (0.45x).
 """
+import numpy as np
 from numba import njit
 
 from .prefetch import prefetch
@@ -40,18 +48,28 @@ def tree_size(n_leaves: int) -> int:
     return p
 
 
+def tree_fanout_leaves(P: int) -> int:
+    """G4, the first node of the tree's lowest level: the smallest power of 4 >= P / GROUP.
+    The nodes of level l are G4 / 4^l ... 2 G4 / 4^l - 1 (the root, 1, above the four nodes
+    4 ... 7), so that the four children of node k, 4 k ... 4 k + 3, share one cache line."""
+    g4 = 4
+    while g4 < P // GROUP:
+        g4 *= 4
+    return g4
+
+
 def tree_rows(P: int) -> int:
-    """Rows of the (rows, 2) float64 array of a tree of P leaves: the nodes of the tree over
-    the P / GROUP groups (rows 1 to 2 P / GROUP - 1, row 0 unused), then the leaves' keys, two
-    to a row, so that each group's line starts on a multiple of 64 bytes."""
-    return 2 * (P // GROUP) + P // 2
+    """Rows of the (rows, 2) float64 array of a tree of P leaves: the nodes (rows 1 to
+    2 G4 - 1, gaps between the levels unused; row 0 holds G4), then the leaves' keys from row
+    2 G4, two to a row, so that each group's line starts on a multiple of 64 bytes."""
+    return 2 * tree_fanout_leaves(P) + P // 2
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
-def _group_winner(tree, g, G):
-    """The smallest key of group g's leaves and its leaf (the lowest index on equal keys):
-    a knock-out of the 8 keys in three rounds, the left one winning ties as in the tree."""
-    r = 2 * G + 4 * g  # the group's first row: leaves 8 g, 8 g + 1 in row r
+def _group_winner(tree, g, L0):
+    """The smallest key of group g's leaves (from row L0) and its leaf (the lowest index on
+    equal keys): a knock-out of the 8 keys in three rounds, the left one winning ties."""
+    r = L0 + 4 * g  # the group's first row: leaves 8 g, 8 g + 1 in row r
     k0, k1 = tree[r, 0], tree[r, 1]
     k2, k3 = tree[r + 1, 0], tree[r + 1, 1]
     k4, k5 = tree[r + 2, 0], tree[r + 2, 1]
@@ -72,20 +90,43 @@ def _group_winner(tree, g, G):
     return (kf if h else ke), float(GROUP * g + (if_ if h else ie))
 
 
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def _knock4(k0, w0, k1, w1, k2, w2, k3, w3):
+    """The winner of four nodes (the left one on equal keys), in two rounds."""
+    a = k1 < k0
+    ka, wa = (k1 if a else k0), (w1 if a else w0)
+    b = k3 < k2
+    kb, wb = (k3 if b else k2), (w3 if b else w2)
+    c = kb < ka
+    return (kb if c else ka), (wb if c else wa)
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def tree_init(keys, col, tree, P):
     """Fill ``tree`` (tree_rows(P), 2) float64 from the keys ``keys[:, col]`` (padding leaves
     must hold inf). The keys come as a 2-D array and a column, not as a view: a view costs an
     atomic reference count at every call."""
     G = P // GROUP
+    G4 = 4
+    while G4 < G:
+        G4 *= 4
+    tree[0, 0] = G4
+    L0 = 2 * G4
     for o in range(P):
-        tree[2 * G + o // 2, o % 2] = keys[o, col]
-    for g in range(G):
-        tree[G + g, 0], tree[G + g, 1] = _group_winner(tree, g, G)
-    for k in range(G - 1, 0, -1):
-        a = 2 * k if tree[2 * k, 0] <= tree[2 * k + 1, 0] else 2 * k + 1
-        tree[k, 0] = tree[a, 0]
-        tree[k, 1] = tree[a, 1]
+        tree[L0 + o // 2, o % 2] = keys[o, col]
+    for g in range(G4):
+        if g < G:
+            tree[G4 + g, 0], tree[G4 + g, 1] = _group_winner(tree, g, L0)
+        else:
+            tree[G4 + g, 0], tree[G4 + g, 1] = np.inf, float(P)  # padding: never wins
+    lo = G4
+    while lo > 1:
+        for k in range(max(lo // 4, 1), lo // 2 if lo > 4 else 2):
+            b = 4 * k
+            tree[k, 0], tree[k, 1] = _knock4(tree[b, 0], tree[b, 1], tree[b + 1, 0],
+                                             tree[b + 1, 1], tree[b + 2, 0], tree[b + 2, 1],
+                                             tree[b + 3, 0], tree[b + 3, 1])
+        lo = lo // 4 if lo > 4 else 1
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -93,27 +134,35 @@ def tree_update(tree, P, o, key):
     """Set the key of leaf o and restore the tree above it.
 
     The group's winner is played out again from its line of 8 keys; then each level plays the
-    node on the path (its winner and key held in registers) against its sibling; on equal keys
-    the left one wins, so the root is the smallest index among the smallest keys. Reading the
-    pair back from the node just written instead cost 1.5x per walk (a store-to-load round trip
-    on every level; 100 against 67 ns for a walk of 12 levels).
+    node on the path (its winner and key held in registers) against its three siblings, read
+    from the same line, until the root; on equal keys the left one wins, so the root is the
+    smallest index among the smallest keys. Reading the path's own node back from memory
+    instead of taking it from the registers would chain each level to the store before it
+    (1.5x per walk in the binary tree: 100 against 67 ns for a walk of 12 levels).
     """
-    G = P // GROUP
+    G4 = int(tree[0, 0])
+    L0 = 2 * G4
     g = o // GROUP
-    tree[2 * G + o // 2, o % 2] = key
-    key, wid = _group_winner(tree, g, G)
-    k = G + g
+    tree[L0 + o // 2, o % 2] = key
+    key, wid = _group_winner(tree, g, L0)
+    k = G4 + g
     if tree[k, 0] == key and tree[k, 1] == wid:
         return  # the group's winner is unchanged, hence every node above it
     tree[k, 0] = key
     tree[k, 1] = wid
     while k > 1:
-        s = k ^ 1  # the sibling
-        ks = tree[s, 0]
-        if (ks < key) | ((s < k) & (ks == key)):
-            key = ks
-            wid = tree[s, 1]
-        k >>= 1
+        b = k & ~3
+        c = k & 3
+        k0 = key if c == 0 else tree[b, 0]
+        w0 = wid if c == 0 else tree[b, 1]
+        k1 = key if c == 1 else tree[b + 1, 0]
+        w1 = wid if c == 1 else tree[b + 1, 1]
+        k2 = key if c == 2 else tree[b + 2, 0]
+        w2 = wid if c == 2 else tree[b + 2, 1]
+        k3 = key if c == 3 else tree[b + 3, 0]
+        w3 = wid if c == 3 else tree[b + 3, 1]
+        key, wid = _knock4(k0, w0, k1, w1, k2, w2, k3, w3)
+        k >>= 2
         if tree[k, 0] == key and tree[k, 1] == wid:
             break  # this node is unchanged, hence every node above it
         tree[k, 0] = key
@@ -132,11 +181,11 @@ def tree_prefetch_path(tree, P, o):
     (the walk itself reads them one level after the other)."""
     if P < 2**15:
         return  # as before the groups: the levels of 2^15 nodes and more
-    G = P // GROUP
-    prefetch(tree, 2 * G + o // 2)
-    k = G + o // GROUP
+    G4 = int(tree[0, 0])
+    prefetch(tree, 2 * G4 + o // 2)
+    k = G4 + o // GROUP
     for _ in range(PATH_PREFETCH - 1):
         if k < 2**PATH_FROM:
             break
         prefetch(tree, k)
-        k >>= 1
+        k >>= 2
