@@ -180,7 +180,7 @@ def tree_prefetch_path(tree, P, o):
     """Put leaf o's group line and the lowest nodes of its path in flight, ahead of an update
     (the walk itself reads them one level after the other)."""
     if P < 2**15:
-        return  # as before the groups: the levels of 2^15 nodes and more
+        return  # a tree of fewer leaves stays in the L2 cache
     G4 = int(tree[0, 0])
     prefetch(tree, 2 * G4 + o // 2)
     k = G4 + o // GROUP
