@@ -21,11 +21,11 @@ def _consistent(tree, P, keys):
     assert np.all(tree[G4 + G:2 * G4, 0] == np.inf)  # padding groups never win
     lo = G4
     while lo > 1:
-        for k in range(max(lo // 4, 1), lo // 2 if lo > 4 else 2):
+        lo //= 4
+        for k in range(lo, 2 * lo):
             kids = tree[4 * k:4 * k + 4]
             want = kids[int(np.argmin(kids[:, 0]))]  # argmin: the first of equal minima
             assert tree[k, 0] == want[0] and tree[k, 1] == want[1], k
-        lo = lo // 4 if lo > 4 else 1
 
 
 def test_size_and_layout():
@@ -52,7 +52,7 @@ def test_root_is_the_smallest_key_with_the_smallest_index(n):
         if step % 11 == 0:
             key = np.inf
         keys[o, 0] = key
-        tree_update(tree, P, o, key)
+        tree_update(tree, o, key)
         root, t = tree_root(tree)
         best = keys[:n, 0].min()
         assert t == best

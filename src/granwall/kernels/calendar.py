@@ -48,7 +48,8 @@ def tree_size(n_leaves: int) -> int:
     return p
 
 
-def tree_fanout_leaves(P: int) -> int:
+@njit(cache=True, _nrt=False, error_model="numpy")
+def tree_fanout_leaves(P):
     """G4, the first node of the tree's lowest level: the smallest power of 4 >= P / GROUP.
     The nodes of level l are G4 / 4^l ... 2 G4 / 4^l - 1 (the root, 1, above the four nodes
     4 ... 7), so that the four children of node k, 4 k ... 4 k + 3, share one cache line."""
@@ -107,9 +108,7 @@ def tree_init(keys, col, tree, P):
     must hold inf). The keys come as a 2-D array and a column, not as a view: a view costs an
     atomic reference count at every call."""
     G = P // GROUP
-    G4 = 4
-    while G4 < G:
-        G4 *= 4
+    G4 = tree_fanout_leaves(P)
     tree[0, 0] = G4
     L0 = 2 * G4
     for o in range(P):
@@ -121,16 +120,16 @@ def tree_init(keys, col, tree, P):
             tree[G4 + g, 0], tree[G4 + g, 1] = np.inf, float(P)  # padding: never wins
     lo = G4
     while lo > 1:
-        for k in range(max(lo // 4, 1), lo // 2 if lo > 4 else 2):
+        lo //= 4  # the level above: nodes lo ... 2 lo - 1
+        for k in range(lo, 2 * lo):
             b = 4 * k
             tree[k, 0], tree[k, 1] = _knock4(tree[b, 0], tree[b, 1], tree[b + 1, 0],
                                              tree[b + 1, 1], tree[b + 2, 0], tree[b + 2, 1],
                                              tree[b + 3, 0], tree[b + 3, 1])
-        lo = lo // 4 if lo > 4 else 1
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def tree_update(tree, P, o, key):
+def tree_update(tree, o, key):
     """Set the key of leaf o and restore the tree above it.
 
     The group's winner is played out again from its line of 8 keys; then each level plays the
@@ -138,7 +137,8 @@ def tree_update(tree, P, o, key):
     from the same line, until the root; on equal keys the left one wins, so the root is the
     smallest index among the smallest keys. Reading the path's own node back from memory
     instead of taking it from the registers would chain each level to the store before it
-    (1.5x per walk in the binary tree: 100 against 67 ns for a walk of 12 levels).
+    (1.5x per walk in the binary tree: 100 against 67 ns for a walk of 12 levels). The layout
+    comes from row 0 (G4, written by tree_init).
     """
     G4 = int(tree[0, 0])
     L0 = 2 * G4

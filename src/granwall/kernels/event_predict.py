@@ -233,7 +233,7 @@ def _exit_and_key(o, T, x, y, z, vx, vy, vz, fo, tree, FP, IP):
     fo[o, O_XT] = xt
     key = min(fo[o, O_EVT], xt)
     fo[o, O_KEY] = key
-    tree_update(tree, IP[I_PTREE], o, key)
+    tree_update(tree, o, key)
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
