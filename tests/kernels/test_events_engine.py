@@ -209,6 +209,36 @@ def test_work_arrays_start_on_a_cache_line():
     assert eng._nb.ctypes.data % ALIGN == 0 and eng._cells.ctypes.data % ALIGN == 0
 
 
+def test_collision_counters_in_the_records_count_every_collision():
+    """Each object's collision counter (the invalidation of events predicted with it) sits in
+    its body record and restarts at 0 with every advance: summed over the spheres it is twice
+    the sphere-sphere collisions plus the wall and hemisphere ones, over the hemispheres twice
+    the hemisphere-hemisphere ones; and every stored event's partner count is no later than
+    the partner's."""
+    from granwall.kernels.layout import K_BOTTOM, K_HEMI, K_HH, K_SS, K_TOP
+
+    cfg = _cfg()
+    s = initial_state(cfg)
+    eng = EventDriven(cfg, s)
+    eng.advance(200)
+    for _ in range(3):
+        before = s.counters.copy()
+        eng.advance(300)
+        d = s.counters - before
+        sphere = eng._vel[:s.n, ep.V_CNT]
+        hemi = eng._hpos[:s.n_hemispheres, ep.H_CNT]
+        assert np.all(sphere == np.floor(sphere)) and sphere.min() >= 0
+        assert sphere.sum() == 2 * d[K_SS] + d[K_BOTTOM] + d[K_TOP] + d[K_HEMI] > 0
+        assert hemi.sum() == 2 * d[K_HH] > 0
+        m = s.n + s.n_hemispheres
+        kinds = eng._io[:m, ep.O_EVK]
+        paired = np.isin(kinds, [ep.EV_SPHERE, ep.EV_HEMI, ep.EV_HH])
+        partner = eng._io[:m, ep.O_EVP][paired]
+        count = np.where(partner < s.n, eng._vel[np.minimum(partner, s.n - 1), ep.V_CNT],
+                         eng._hpos[np.maximum(partner - s.n, 0), ep.H_CNT])
+        assert paired.any() and np.all(eng._io[:m, ep.O_EVC][paired] <= count)
+
+
 @pytest.mark.parametrize("where,budget", [("build", "impacts"), ("loop", "impacts"),
                                           ("loop", "events")])
 def test_growing_full_lists_leaves_the_trajectory_unchanged(monkeypatch, where, budget):

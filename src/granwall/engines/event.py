@@ -171,12 +171,13 @@ class EventDriven(EngineBase):
         if debug_every is None:
             debug_every = int(getattr(cfg.run, "debug_overlap", 0) or 0)
         self.IP[ep.I_DEBUG] = int(debug_every)
-        # one record (a cache line) per sphere, (x, y, z, own time, vx, vy, vz, -): what a
-        # prediction reads of a neighbour sits together; hemispheres (x, z, own time)
+        # one record (a cache line) per sphere, (x, y, z, own time, vx, vy, vz, collision
+        # counter): what a prediction reads of a neighbour sits together
         self._body = _zeros((max(n, 1), 8))
         self._pos = self._body[:, 0:4]
-        self._vel = self._body[:, 4:7]
-        # (x, z, own time) padded to 32 bytes, so that a record never straddles two lines
+        self._vel = self._body[:, 4:8]
+        # hemispheres (x, z, own time, collision counter), 32 bytes: a record never straddles
+        # two lines
         self._hpos = _zeros((max(nh, 1), 4))
         self._fo = _zeros((self.P, ep.N_FO))
         self._io = _zeros((self.P, ep.N_IO), dtype=np.int32)
@@ -223,7 +224,7 @@ class EventDriven(EngineBase):
                 break
         self.IP[ep.I_RESUME] = 0
         s.pos[:] = self._pos[:s.n, :3]
-        s.vel[:] = self._vel[:s.n]
+        s.vel[:] = self._vel[:s.n, :3]
         s.hpos[:] = self._hpos[:s.n_hemispheres, :2]
         st = self._stats
         last = {
@@ -251,7 +252,7 @@ class EventDriven(EngineBase):
         """The state's positions and velocities into the engine's records."""
         s = self.state
         self._pos[:s.n, :3] = s.pos
-        self._vel[:s.n] = s.vel
+        self._vel[:s.n, :3] = s.vel
         self._hpos[:s.n_hemispheres, :2] = s.hpos
 
     def _alloc_cells(self, room: int) -> None:

@@ -25,12 +25,12 @@ from .collision import (collide_bottom_wall, collide_disks, collide_sphere_fixed
 from .event_predict import (
     EV_BOTTOM, EV_HEMI, EV_HH, EV_SPHERE, EV_TOP, F_COLLAPSE, F_LX,
     F_LY, F_LZ, F_OVERLAP_TOL, F_TC, F_UNTIL, I_DEBUG, I_MAXEV, I_N, I_RESUME,
-    I_PREFETCH, I_PTREE, I_TARGET, I_WINDOW, O_CNT, O_EVK, O_EVP, O_EVT, O_NBN, O_TLAST, O_XT,
+    I_PREFETCH, I_PTREE, I_TARGET, I_WINDOW, O_EVK, O_EVP, O_EVT, O_NBN, O_TLAST, O_XT,
     PF_EVENT, S_COLLISIONS, S_CROSSINGS,
     S_EVENTS, S_MAX_OVERLAP, S_RATE_RATIO, S_RECORDED, S_STALE, S_STATUS, S_TC, STATUS_BUILD_FULL,
     STATUS_COLLAPSE, STATUS_LIST_FULL, STATUS_MAX_EVENTS, STATUS_NO_EVENTS, STATUS_OK,
-    STATUS_OVERLAP, _move, _move_hemi, _move_sphere, _stale, build, exit_shell, max_overlap,
-    predict, prefetch_listed, sync)
+    STATUS_OVERLAP, H_CNT, V_CNT, _move, _move_hemi, _move_sphere, _stale, build, exit_shell,
+    max_overlap, predict, prefetch_listed, sync)
 from .calendar import tree_prefetch_path, tree_root
 from .prefetch import prefetch
 from .grid import minimum_image
@@ -55,15 +55,15 @@ def _restitution(e, T, i, j, fo, FP, stats):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _collided(i, T, fo, io):
+def _collided(i, T, fo, vel):
     """Sphere i collided at T: its counter invalidates the events predicted with it, and the
     TC model keeps the time."""
-    io[i, O_CNT] += 1
+    vel[i, V_CNT] += 1.0
     fo[i, O_TLAST] = T
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
+def _sphere_sphere(i, j, T, pos, vel, spin, fo, FP, counters, stats, jbuf):
     hg = 0.5 * FP[M_G]
     _move_sphere(pos, vel, i, T, hg)
     _move_sphere(pos, vel, j, T, hg)
@@ -78,13 +78,13 @@ def _sphere_sphere(i, j, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     e = _restitution(FP[M_PART_E], T, i, j, fo, FP, stats)
     collide_sphere_sphere(vel, spin, i, j, nx, ny, nz, e, FP[M_PART_MU], FP[M_PART_BETA0], jbuf)
     counters[K_SS] += 1
-    _collided(i, T, fo, io)
-    _collided(j, T, fo, io)
+    _collided(i, T, fo, vel)
+    _collided(j, T, fo, vel)
     return True
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
+def _bottom(i, T, pos, vel, spin, fo, FP, counters, stats, impacts, jbuf):
     _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     if vel[i, 1] >= 0.0:
         return False
@@ -95,12 +95,12 @@ def _bottom(i, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
     counters[K_BOTTOM] += 1
     if slid:
         counters[K_SLIDING] += 1
-    _collided(i, T, fo, io)
+    _collided(i, T, fo, vel)
     return True
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
+def _top(i, T, pos, vel, spin, fo, FP, counters, stats, jbuf):
     _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     if vel[i, 1] <= 0.0:
         return False
@@ -108,12 +108,12 @@ def _top(i, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
     collide_sphere_fixed(vel, spin, i, 0.0, -1.0, 0.0, FP[M_U], 0.0, 0.0, e, FP[M_WALL_MU],
                          FP[M_WALL_BETA0], jbuf)
     counters[K_TOP] += 1
-    _collided(i, T, fo, io)
+    _collided(i, T, fo, vel)
     return True
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, stats, jbuf):
+def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, FP, N, counters, stats, jbuf):
     """The hemisphere has infinite mass: its velocity and counter do not change."""
     _move_sphere(pos, vel, i, T, 0.5 * FP[M_G])
     _move_hemi(hpos, hvel, h, N, T)
@@ -151,12 +151,12 @@ def _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters, s
         e, mu = 1.0, 0.0
     collide_sphere_fixed(vel, spin, i, nx, ny, nz, ux, 0.0, uz, e, mu, FP[M_PART_BETA0], jbuf)
     counters[K_HEMI] += 1
-    _collided(i, T, fo, io)
+    _collided(i, T, fo, vel)
     return True
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _hemi_hemi(h, g, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
+def _hemi_hemi(h, g, T, hpos, hvel, FP, N, counters, jbuf):
     _move_hemi(hpos, hvel, h, N, T)
     _move_hemi(hpos, hvel, g, N, T)
     a, b = h - N, g - N
@@ -168,8 +168,8 @@ def _hemi_hemi(h, g, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
         return False
     collide_disks(hvel, a, b, nx, nz, jbuf)
     counters[K_HH] += 1
-    io[h, O_CNT] += 1
-    io[g, O_CNT] += 1
+    hpos[a, H_CNT] += 1.0
+    hpos[b, H_CNT] += 1.0
     return True
 
 
@@ -182,10 +182,11 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
 
     Parameters
     ----------
-    pos : (N, 4) float64, x, y, z and the sphere's own time; vel, spin : (N, 3) float64; hpos :
-        (Nh, 3) float64, x, z and the hemisphere's own time; hvel : (Nh, 2) float64 -- the
-        State's arrays (positions and velocities in the engine's records), every object at
-        time ``clock[0]`` on entry and on return (modified in place).
+    pos : (N, 4) float64, x, y, z and the sphere's own time; vel : (N, 4) float64, the velocity
+        and the collision counter (V_CNT); spin : (N, 3) float64; hpos : (Nh, 4) float64, x, z,
+        the hemisphere's own time and its counter (H_CNT); hvel : (Nh, 2) float64 -- the
+        State's positions and velocities in the engine's records, every object at time
+        ``clock[0]`` on entry and on return (modified in place).
     clock, counters : the State arrays of the same names.
     fo, io, nb, cells, ccount, tree : work arrays of the calendar, neighbour lists and grid (see
         event_predict).
@@ -259,7 +260,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                 status = STATUS_LIST_FULL
                 break
             stats[S_CROSSINGS] += 1.0
-        elif _stale(o, fo, io):
+        elif _stale(o, vel, hpos, io, N):
             stats[S_STALE] += 1.0
             _move(o, T, pos, vel, hpos, hvel, FP, N)
             predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
@@ -271,7 +272,7 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                 # lists were asked for before the stale check)
                 prefetch_listed(o, io[o, O_NBN], pos, hpos, nb, N, IP)
                 prefetch_listed(p, io[p, O_NBN], pos, hpos, nb, N, IP)
-                if _sphere_sphere(o, p, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
+                if _sphere_sphere(o, p, T, pos, vel, spin, fo, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
                 if (IP[I_PREFETCH] & PF_EVENT) != 0:
@@ -285,23 +286,23 @@ def run_events(pos, vel, spin, hpos, hvel, clock, counters, fo, io, nb, cells, c
                         prefetch(pos, r)
                 predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_BOTTOM:
-                if _bottom(o, T, pos, vel, spin, fo, io, FP, counters, stats, impacts, jbuf):
+                if _bottom(o, T, pos, vel, spin, fo, FP, counters, stats, impacts, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_TOP:
-                if _top(o, T, pos, vel, spin, fo, io, FP, counters, stats, jbuf):
+                if _top(o, T, pos, vel, spin, fo, FP, counters, stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_HEMI:
                 i, h = (o, p) if o < N else (p, o)
-                if _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, io, FP, N, counters,
+                if _sphere_hemi(i, h, T, pos, vel, spin, hpos, hvel, fo, FP, N, counters,
                                 stats, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(i, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
                 if o == h or io[h, O_EVP] == i:
                     predict(h, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
             elif kind == EV_HH:
-                if _hemi_hemi(o, p, T, hpos, hvel, fo, io, FP, N, counters, jbuf):
+                if _hemi_hemi(o, p, T, hpos, hvel, FP, N, counters, jbuf):
                     stats[S_COLLISIONS] += 1.0
                 predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)
                 predict(p, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP)

@@ -6,9 +6,10 @@ distance sigma, and the hemispheres (centres on the plane y = Ly) meet each othe
 
 Lazy motion: an object's position and velocity are stored at its own time and moved to the
 current time only when it takes part in an event. The own time sits in the position record,
-``pos[i] = (x, y, z, t)`` for a sphere and ``hpos[k] = (x, z, t)`` for a hemisphere, so that a
-neighbour's state is one 64-byte record (x, y, z, t, vx, vy, vz, -) of the engine: one cache line
-per neighbour instead of two made predictions 20 % faster at N = 256,000.
+``pos[i] = (x, y, z, t)`` for a sphere and ``hpos[k] = (x, z, t, collisions)`` for a hemisphere,
+so that a neighbour's state is one 64-byte record (x, y, z, t, vx, vy, vz, collisions) of the
+engine: one cache line per neighbour instead of two made predictions 20 % faster at
+N = 256,000.
 
 Neighbour lists with shells (Smallenburg, Eur. Phys. J. E 45, 22 (2022)): each object owns a
 shell, a ball of radius delta/2 about a reference point r0 (its position when the shell was
@@ -59,13 +60,21 @@ PF_ALL = PF_EVENT | PF_LISTED | PF_CELLS | PF_DIRECT
 O_EVT, O_XT, O_KEY, O_TLAST, O_R0X, O_R0Y, O_R0Z = range(7)
 # the own time's column in pos (spheres) and hpos (hemispheres)
 P_T, H_T = 3, 2
+# the collision counter's column in vel (spheres) and hpos (hemispheres), a float counting up
+# from 0 at each build: the body record, which a prediction has just read of the partner it
+# found and which a collision's partner has in flight, carries it, so that neither storing the
+# partner's counter with an event nor checking it when the event comes up reads another cache
+# line (in the int32 record it cost a scattered line per prediction and stale check beyond the
+# L2 cache: 1.11x at N = 262,144 and 1.08x at 10^6 without it, unchanged in the small cells;
+# carrying it through the prediction loop as a select cost 0.85x in the default cell)
+V_CNT, H_CNT = 3, 3
 N_FO = 8
 # fields of the per-object int32 record io[o] (32 bytes, half a cache line): event kind,
-# partner, partner's counter, collision counter, cell (its flat index, -1 before the first
-# shell, and the slot in it), number of neighbours, and a mark with which small cells compare a
-# new list with the old one. (The cell's three indices and a 64-byte record put the calendar's
-# records of N = 4,000 at 512 KiB, half the L2 cache of a core.)
-O_EVK, O_EVP, O_EVC, O_CNT, O_CELL, O_SLOT, O_NBN, O_MARK = range(8)
+# partner, partner's counter when the event was predicted, a free field, cell (its flat index,
+# -1 before the first shell, and the slot in it), number of neighbours, and a mark with which
+# small cells compare a new list with the old one. (The cell's three indices and a 64-byte
+# record put the calendar's records of N = 4,000 at 512 KiB, half the L2 cache of a core.)
+O_EVK, O_EVP, O_EVC, O_FREE, O_CELL, O_SLOT, O_NBN, O_MARK = range(8)
 N_IO = 8
 # rows of the neighbour array after the P lists: the candidates of a new list, two rows of
 # flags and the new list in its order (_new_shell)
@@ -236,6 +245,12 @@ def _exit_and_key(o, T, x, y, z, vx, vy, vz, fo, tree, FP, IP):
     tree_update(tree, o, key)
 
 
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def _count(o, vel, hpos, N):
+    """Collision counter of object o, from its body record (V_CNT, H_CNT)."""
+    return vel[o, V_CNT] if o < N else hpos[o - N, H_CNT]
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     """Earliest collision of object o (already moved to T) with the walls and its listed
@@ -258,7 +273,7 @@ def predict(o, T, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
     fo[o, O_EVT] = bt
     io[o, O_EVK] = bk
     io[o, O_EVP] = bp
-    io[o, O_EVC] = io[bp, O_CNT] if bp >= 0 else 0
+    io[o, O_EVC] = int(_count(bp, vel, hpos, N)) if bp >= 0 else 0
     _exit_and_key(o, T, x, y, z, vx, vy, vz, fo, tree, FP, IP)
 
 
@@ -280,15 +295,16 @@ def predict_newcomers(o, T, k, pos, vel, hpos, hvel, fo, io, nb, tree, FP, IP):
         fo[o, O_EVT] = nt
         io[o, O_EVK] = nk
         io[o, O_EVP] = np_
-        io[o, O_EVC] = io[np_, O_CNT]
+        io[o, O_EVC] = int(_count(np_, vel, hpos, N))
     _exit_and_key(o, T, x, y, z, vx, vy, vz, fo, tree, FP, IP)
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _stale(o, fo, io):
+def _stale(o, vel, hpos, io, N):
+    """Whether the partner of o's stored collision has collided since it was predicted."""
     k = io[o, O_EVK]
     if k == EV_SPHERE or k == EV_HEMI or k == EV_HH:
-        return io[io[o, O_EVP], O_CNT] != io[o, O_EVC]
+        return _count(io[o, O_EVP], vel, hpos, N) != io[o, O_EVC]
     return False
 
 
@@ -530,8 +546,10 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
     ccount[:] = 0
     for i in range(N):
         pos[i, P_T] = T
+        vel[i, V_CNT] = 0.0
     for k in range(NH):
         hpos[k, H_T] = T
+        hpos[k, H_CNT] = 0.0
     for o in range(P):
         fo[o, O_EVT] = INF
         fo[o, O_XT] = INF
@@ -542,7 +560,7 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
         fo[o, O_R0Z] = INF
         io[o, O_EVK] = EV_NONE
         io[o, O_EVP] = -1
-        io[o, O_CNT] = 0
+        io[o, O_FREE] = 0
         io[o, O_NBN] = 0
         io[o, O_CELL] = -1
         io[o, O_MARK] = -1
