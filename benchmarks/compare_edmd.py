@@ -7,6 +7,7 @@ one EDMD run back to back; a ratio is granwall's collisions per CPU second over 
 same pair, so that the drift of a shared VM cancels as far as it can. Usage::
 
     python benchmarks/compare_edmd.py EDMD_CHECKOUT [N ...] [--repeats R] [--seconds S]
+        [--interleave]
 
 EDMD_CHECKOUT is a clone of https://github.com/FSmallenburg/EDMD (its code is not part of
 granwall). EDMD is built with its own flags (``gcc -Ofast -funroll-loops -march=native``)
@@ -17,7 +18,10 @@ subtracted; granwall's excludes its start and compilation in the same way
 every list and the calendar with which each call starts; the rate with the rebuilds is
 printed too). Prints one line per pair and, per N, the median ratio with its
 spread (smallest and largest), then how the cost per collision grows with N for both codes.
-Never asserts on time.
+With ``--interleave`` the pairs run in rounds, one pair of every N per round, and the growth
+is also given round by round: on a shared VM the state of the memory system drifts over the
+minutes between the sizes, and it moves the largest N far more than the smallest, whose
+arrays sit in the caches. Never asserts on time.
 """
 from __future__ import annotations
 
@@ -113,6 +117,8 @@ def main(argv=None) -> int:
                     help="CPU seconds of each measured run (default 8)")
     ap.add_argument("--edmd-rate", type=float, default=4e5,
                     help="guess of EDMD's collisions/s, to size its runs (default 4e5)")
+    ap.add_argument("--interleave", action="store_true",
+                    help="run the pairs in rounds of one pair per N (growth per round)")
     args = ap.parse_args(argv)
     if not (args.edmd / "Single" / "mdSingle.c").is_file():
         print(f"compare_edmd: {args.edmd} is not a clone of FSmallenburg/EDMD "
@@ -123,6 +129,7 @@ def main(argv=None) -> int:
         return 2
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
+        edmd = {}
         for asked in args.sizes:
             n = fcc_size(asked)
             # EDMD prints its collision count once per unit of time (writeinterval = 1), and
@@ -131,22 +138,24 @@ def main(argv=None) -> int:
             maxtime = max(1, round(args.seconds * args.edmd_rate / (EDMD_COLLISION_RATE * n)))
             exe = build_edmd(args.edmd, n, maxtime, Path(tmp) / f"n{n}")
             start = build_edmd(args.edmd, n, 0.0, Path(tmp) / f"n{n}_start")
-            c0, t0 = run_edmd(start)  # EDMD's start, subtracted from every run
-            rows = []
-            for r in range(args.repeats):
-                g = run_granwall(n, args.seconds)
-                c, t = run_edmd(exe)
-                e_rate = (c - c0) / max(t - t0, 1e-9)
-                ratio = g["loop_coll_per_s"] / e_rate
-                rows.append({"granwall": g["loop_coll_per_s"], "edmd": e_rate, "ratio": ratio,
-                             "granwall_ns": g["loop_ns_per_coll"], "edmd_ns": 1e9 / e_rate,
-                             "with_rebuilds": g["coll_per_s"], "edmd_start_s": t0})
-                print(f"N = {n:8d}  pair {r + 1}: granwall {g['loop_coll_per_s']:.3e} /s "
-                      f"({g['loop_ns_per_coll']:.0f} ns; {g['coll_per_s']:.3e} /s with its "
-                      f"{g['advances']} rebuilds of {g['rebuild_s']:.2f} s), EDMD {e_rate:.3e} /s"
-                      f" ({1e9 / e_rate:.0f} ns, start {t0:.1f} s excluded)  ratio {ratio:.2f}",
-                      flush=True)
-            results[n] = rows
+            edmd[n] = (exe, *run_edmd(start))  # EDMD's start, subtracted from every run
+            results[n] = []
+        order = ([(r, n) for r in range(args.repeats) for n in edmd] if args.interleave
+                 else [(r, n) for n in edmd for r in range(args.repeats)])
+        for r, n in order:
+            exe, c0, t0 = edmd[n]
+            g = run_granwall(n, args.seconds)
+            c, t = run_edmd(exe)
+            e_rate = (c - c0) / max(t - t0, 1e-9)
+            ratio = g["loop_coll_per_s"] / e_rate
+            results[n].append({"granwall": g["loop_coll_per_s"], "edmd": e_rate, "ratio": ratio,
+                               "granwall_ns": g["loop_ns_per_coll"], "edmd_ns": 1e9 / e_rate,
+                               "with_rebuilds": g["coll_per_s"], "edmd_start_s": t0})
+            print(f"N = {n:8d}  pair {r + 1}: granwall {g['loop_coll_per_s']:.3e} /s "
+                  f"({g['loop_ns_per_coll']:.0f} ns; {g['coll_per_s']:.3e} /s with its "
+                  f"{g['advances']} rebuilds of {g['rebuild_s']:.2f} s), EDMD {e_rate:.3e} /s"
+                  f" ({1e9 / e_rate:.0f} ns, start {t0:.1f} s excluded)  ratio {ratio:.2f}",
+                  flush=True)
     print()
     print(f"{'N':>8s} {'ratio median':>12s} {'min':>6s} {'max':>6s} {'granwall ns':>12s} "
           f"{'EDMD ns':>8s}")
@@ -163,6 +172,15 @@ def main(argv=None) -> int:
         e = (statistics.median(r["edmd_ns"] for r in results[hi])
              / statistics.median(r["edmd_ns"] for r in results[lo]))
         print(f"cost per collision from N = {lo} to {hi}: granwall x{g:.2f}, EDMD x{e:.2f}")
+        if args.interleave:
+            per_round = [(b["granwall_ns"] / a["granwall_ns"], b["edmd_ns"] / a["edmd_ns"])
+                         for a, b in zip(results[lo], results[hi])]
+            gr = [x[0] for x in per_round]
+            er = [x[1] for x in per_round]
+            print(f"  round by round: granwall x{statistics.median(gr):.2f} "
+                  f"({min(gr):.2f}-{max(gr):.2f}), EDMD x{statistics.median(er):.2f} "
+                  f"({min(er):.2f}-{max(er):.2f}); rounds: "
+                  + ", ".join(f"{a:.2f}/{b:.2f}" for a, b in per_round))
     return 0
 
 
