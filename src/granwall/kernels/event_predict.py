@@ -65,8 +65,9 @@ P_T, H_T = 3, 2
 # found and which a collision's partner has in flight, carries it, so that neither storing the
 # partner's counter with an event nor checking it when the event comes up reads another cache
 # line (in the int32 record it cost a scattered line per prediction and stale check beyond the
-# L2 cache: 1.11x at N = 262,144 and 1.08x at 10^6 without it, unchanged in the small cells;
-# carrying it through the prediction loop as a select cost 0.85x in the default cell)
+# L2 cache; moving it here gave 1.11x at N = 262,144 and 1.08x at 10^6, the small cells
+# unchanged; carrying it through the prediction loop as a select cost 0.85x in the default
+# cell)
 V_CNT, H_CNT = 3, 3
 N_FO = 8
 # fields of the per-object int32 record io[o] (32 bytes, half a cache line): event kind,
