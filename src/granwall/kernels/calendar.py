@@ -67,31 +67,6 @@ def tree_rows(P: int) -> int:
 
 
 @njit(cache=True, _nrt=False, error_model="numpy", inline="always")
-def _group_winner(tree, g, L0):
-    """The smallest key of group g's leaves (from row L0) and its leaf (the lowest index on
-    equal keys): a knock-out of the 8 keys in three rounds, the left one winning ties."""
-    r = L0 + 4 * g  # the group's first row: leaves 8 g, 8 g + 1 in row r
-    k0, k1 = tree[r, 0], tree[r, 1]
-    k2, k3 = tree[r + 1, 0], tree[r + 1, 1]
-    k4, k5 = tree[r + 2, 0], tree[r + 2, 1]
-    k6, k7 = tree[r + 3, 0], tree[r + 3, 1]
-    a = k1 < k0
-    ka, ia = (k1 if a else k0), (1 if a else 0)
-    b = k3 < k2
-    kb, ib = (k3 if b else k2), (3 if b else 2)
-    c = k5 < k4
-    kc, ic = (k5 if c else k4), (5 if c else 4)
-    d = k7 < k6
-    kd, id_ = (k7 if d else k6), (7 if d else 6)
-    e = kb < ka
-    ke, ie = (kb if e else ka), (ib if e else ia)
-    f = kd < kc
-    kf, if_ = (kd if f else kc), (id_ if f else ic)
-    h = kf < ke
-    return (kf if h else ke), float(GROUP * g + (if_ if h else ie))
-
-
-@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
 def _knock4(k0, w0, k1, w1, k2, w2, k3, w3):
     """The winner of four nodes (the left one on equal keys), in two rounds."""
     a = k1 < k0
@@ -100,6 +75,17 @@ def _knock4(k0, w0, k1, w1, k2, w2, k3, w3):
     kb, wb = (k3 if b else k2), (w3 if b else w2)
     c = kb < ka
     return (kb if c else ka), (wb if c else wa)
+
+
+@njit(cache=True, _nrt=False, error_model="numpy", inline="always")
+def _group_winner(tree, g, L0):
+    """The smallest key of group g's leaves (from row L0) and its leaf (the lowest index on
+    equal keys): a knock-out of the 8 keys in three rounds, the left one winning ties."""
+    r = L0 + 4 * g  # the group's first row: leaves 8 g, 8 g + 1 in row r
+    ka, ia = _knock4(tree[r, 0], 0, tree[r, 1], 1, tree[r + 1, 0], 2, tree[r + 1, 1], 3)
+    kb, ib = _knock4(tree[r + 2, 0], 4, tree[r + 2, 1], 5, tree[r + 3, 0], 6, tree[r + 3, 1], 7)
+    h = kb < ka
+    return (kb if h else ka), float(GROUP * g + (ib if h else ia))
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")

@@ -566,7 +566,6 @@ def build(T, pos, vel, hpos, hvel, fo, io, nb, cells, ccount, tree, FP, IP):
         fo[o, O_R0Z] = INF
         io[o, O_EVK] = EV_NONE
         io[o, O_EVP] = -1
-        io[o, O_FREE] = 0
         io[o, O_NBN] = 0
         io[o, O_CELL] = -1
         io[o, O_MARK] = -1
